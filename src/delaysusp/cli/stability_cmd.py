@@ -1,0 +1,88 @@
+"""``delaysusp stability``: exact delay-stability analysis of the quarter car."""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+from ..stability import StabilityAnalysis, quarter_car_stability
+from .common import add_model_options, add_output_options, model_from_args, number, print_json
+
+NAME = "stability"
+HELP = "which c_r is stable for every delay, and every stable delay interval for a given c_r"
+
+
+def configure(parser: argparse.ArgumentParser) -> None:
+    add_model_options(parser)
+    parser.add_argument(
+        "--tau-max",
+        type=number(minimum=0, exclusive=True, unit="s"),
+        default=1.0,
+        help="largest delay analysed [s] (default: %(default)g)",
+    )
+    add_output_options(parser)
+
+
+def _interval_text(lo: float, hi: float | None, lo_closed: bool, hi_closed: bool) -> str:
+    hi_text = "inf" if hi is None or math.isinf(hi) else f"{hi:.6g}"
+    return f"{'[' if lo_closed else '('}{lo:.6g}, {hi_text}{']' if hi_closed else ')'}"
+
+
+def format_report(result: StabilityAnalysis, cr: float) -> str:
+    """Readable multi-line summary of a stability analysis."""
+    lines = [
+        f"Delay stability of the quarter car, c_r = {cr:g} N*s/m, tau in [0, {result.tau_max:g}] s"
+    ]
+    first = ", ".join(f"{x:.6g}" for x in result.routh.first_column)
+    verdict = "stable" if result.tau0_stable else f"UNSTABLE ({result.unstable_roots_tau0} roots)"
+    lines.append(f"  tau = 0 (Routh-Hurwitz, first column {first}): {verdict}")
+    if result.delay_independent_gain is not None:
+        ivs = (
+            " U ".join(
+                _interval_text(iv.lo, iv.hi, iv.lo_closed, iv.hi_closed)
+                for iv in result.delay_independent_gain
+            )
+            or "none"
+        )
+        lines.append(f"  c_r stable for every delay: {ivs} N*s/m")
+    lines.append(
+        "  this c_r is delay-independent: " + ("yes" if result.delay_independent else "no")
+    )
+    if result.crossings:
+        lines.append("")
+        lines.append(
+            "  crossing  omega [rad/s]  f [Hz]    cos(theta)  sin(theta)  theta [rad]"
+            "  tau_i,0 [s]  direction"
+        )
+        for i, c in enumerate(result.crossings, 1):
+            tau0 = f"{c.delays[0]:.6f}" if c.delays else "> tau_max"
+            direction = {1: "+1 destabilising", -1: "-1 stabilising", 0: "0 touching"}[c.direction]
+            lines.append(
+                f"  {i:>8}  {c.omega:13.4f}  {c.frequency_hz:8.4f}  {c.cos_theta:10.4f}"
+                f"  {c.sin_theta:10.4f}  {c.theta:11.4f}  {tau0:>11}  {direction}"
+            )
+    lines.append("")
+    if result.critical_delay is None:
+        lines.append(f"  critical delay: none up to {result.tau_max:g} s")
+    else:
+        lines.append(f"  critical delay: {result.critical_delay:.6f} s")
+    if result.stable_delay_intervals:
+        lines.append("  stable delay intervals [s]:")
+        for lo, hi in result.stable_delay_intervals:
+            lines.append(f"    {lo:.6f} .. {hi:.6f}   (width {hi - lo:.6f})")
+    else:
+        lines.append("  stable delay intervals: none")
+    for note in result.notes:
+        lines.append(f"  note: {note}")
+    return "\n".join(lines)
+
+
+def run(args: argparse.Namespace) -> int:
+    car = model_from_args(args)
+    result = quarter_car_stability(car, args.tau_max)
+    if args.json:
+        out = {"model": car.to_dict(), **result.to_dict()}
+        print_json(out)
+    else:
+        print(format_report(result, car.adjustable_damping))
+    return 0

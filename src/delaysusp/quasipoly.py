@@ -1,0 +1,194 @@
+"""Characteristic quasi-polynomial ``D(s, tau) = P(s) + Q(s) exp(-s tau)``.
+
+Eq. (4), (15)-(17) of Wang, Luo & Zhang (2023). Coefficients are stored in
+ascending powers of ``s`` (the :mod:`numpy.polynomial` convention).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.polynomial import polynomial as npoly
+
+from .model import LinearDDE, QuarterCar
+
+__all__ = [
+    "QuasiPolynomial",
+    "quasi_polynomial_from_dde",
+    "quarter_car_quasi_polynomial",
+    "even_part_in_u",
+]
+
+
+def _trim(c) -> np.ndarray:
+    """Float copy without trailing (highest-power) exact zeros; ``[0.]`` if all zero."""
+    c = np.atleast_1d(np.array(c, dtype=float))
+    nonzero = np.flatnonzero(c)
+    return c[: nonzero[-1] + 1].copy() if nonzero.size else np.zeros(1)
+
+
+@dataclass(frozen=True, eq=False)
+class QuasiPolynomial:
+    """``D(s, tau) = P(s) + Q(s) exp(-s tau)`` with real polynomials ``P``, ``Q``.
+
+    Parameters
+    ----------
+    p, q : array_like
+        Coefficients of ``P`` and ``Q`` in ascending powers of ``s``
+        (``p[k]`` multiplies ``s**k``); units follow the model (the quarter
+        car's closed form is in [kg^2 s^-4 ...], the DDE form is monic).
+    """
+
+    p: np.ndarray
+    q: np.ndarray
+
+    def __post_init__(self) -> None:
+        p, q = _trim(self.p), _trim(self.q)
+        if not (np.all(np.isfinite(p)) and np.all(np.isfinite(q))):
+            raise ValueError("quasi-polynomial coefficients must be finite")
+        if not np.any(p):
+            raise ValueError("P(s) must not be identically zero")
+        p.setflags(write=False)
+        q.setflags(write=False)
+        object.__setattr__(self, "p", p)
+        object.__setattr__(self, "q", q)
+
+    @property
+    def degree(self) -> int:
+        """Degree of ``P`` (the number of characteristic roots at tau = 0 for retarded D)."""
+        return len(self.p) - 1
+
+    @property
+    def is_retarded(self) -> bool:
+        """True when ``deg Q < deg P`` (retarded type: finitely many roots in any right half plane)."""
+        return not np.any(self.q) or len(self.q) < len(self.p)
+
+    @property
+    def has_delay_term(self) -> bool:
+        """False when ``Q`` vanishes (the delay has no effect)."""
+        return bool(np.any(self.q))
+
+    def P(self, s):
+        """``P(s)`` at complex ``s`` [1/s]."""
+        return npoly.polyval(s, self.p)
+
+    def Q(self, s):
+        """``Q(s)`` at complex ``s`` [1/s]."""
+        return npoly.polyval(s, self.q)
+
+    def dP(self, s):
+        """``P'(s)``."""
+        return npoly.polyval(s, npoly.polyder(self.p)) if len(self.p) > 1 else 0.0 * s
+
+    def dQ(self, s):
+        """``Q'(s)``."""
+        return npoly.polyval(s, npoly.polyder(self.q)) if len(self.q) > 1 else 0.0 * s
+
+    def __call__(self, s, tau: float):
+        """``D(s, tau)`` at complex ``s`` [1/s] and delay ``tau`` [s]."""
+        s = np.asarray(s, dtype=complex)
+        return self.P(s) + self.Q(s) * np.exp(-s * tau)
+
+    def derivative_s(self, s, tau: float):
+        """``dD/ds`` at ``(s, tau)``."""
+        s = np.asarray(s, dtype=complex)
+        return self.dP(s) + (self.dQ(s) - tau * self.Q(s)) * np.exp(-s * tau)
+
+    def at_zero_delay(self) -> np.ndarray:
+        """Coefficients of ``D(s, 0) = P(s) + Q(s)`` (eq. 5), ascending."""
+        return _trim(npoly.polyadd(self.p, self.q))
+
+    def crossing_polynomial(self) -> np.ndarray:
+        """``F`` of eq. (21) as a polynomial in ``u = omega**2`` (ascending).
+
+        ``F(omega) = |P(i omega)|^2 - |Q(i omega)|^2``; since ``|P(i w)|^2 =
+        P(s) P(-s)`` on ``s = i w`` it is even in ``omega``.
+        """
+        return npoly.polysub(even_part_in_u(self.p, self.p), even_part_in_u(self.q, self.q))
+
+    def scaled(self, factor: float) -> QuasiPolynomial:
+        """Both polynomials multiplied by ``factor`` (same roots)."""
+        return QuasiPolynomial(self.p * factor, self.q * factor)
+
+    def to_dict(self) -> dict[str, list[float]]:
+        """Coefficients, ascending powers of s."""
+        return {"p": self.p.tolist(), "q": self.q.tolist()}
+
+
+def even_part_in_u(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``A(i w) conj(B(i w))`` real part as a polynomial in ``u = w**2``.
+
+    For real polynomials ``A``, ``B``, ``Re[A(i w) B(-i w)]`` is the even part
+    of ``A(s) B(-s)`` evaluated at ``s**2 = -u``.
+    """
+    b_minus = np.asarray(b, dtype=float) * (-1.0) ** np.arange(len(b))
+    prod = npoly.polymul(a, b_minus)
+    even = prod[0::2]
+    return even * (-1.0) ** np.arange(len(even))
+
+
+def _characteristic_coefficients(matrix_at, order: int, radius: float) -> np.ndarray:
+    """Coefficients of the degree-``order`` polynomial ``s -> det(matrix_at(s))``.
+
+    Interpolation at ``order + 1`` points on a circle of ``radius`` (a
+    discrete Fourier transform), which keeps coefficients of very different
+    magnitudes accurate when ``radius`` is the polynomial's root scale.
+    """
+    npts = order + 1
+    nodes = radius * np.exp(2j * np.pi * np.arange(npts) / npts)
+    values = np.array([np.linalg.det(matrix_at(s)) for s in nodes])
+    coeffs = np.fft.fft(values) / npts  # c_k radius**k
+    return (coeffs / radius ** np.arange(npts)).real
+
+
+def quasi_polynomial_from_dde(dde: LinearDDE) -> QuasiPolynomial:
+    """``det(sI - A - B exp(-s tau)) = P(s) + Q(s) exp(-s tau)``, derived from ``A``, ``B``.
+
+    For a delayed matrix of rank one the determinant is affine in
+    ``z = exp(-s tau)`` (matrix determinant lemma), so ``P(s) = det(sI - A)``
+    and ``Q(s) = det(sI - A - B) - det(sI - A)``. ``P`` is monic.
+
+    Raises
+    ------
+    ValueError
+        If ``rank(B) > 1``: the determinant then has ``exp(-k s tau)`` terms
+        for ``k > 1`` that this single-term form cannot hold.
+    """
+    rank = dde.delayed_rank()
+    if rank > 1:
+        raise ValueError(
+            f"delayed matrix B has rank {rank}; only rank <= 1 (one delayed force) "
+            "gives the form P(s) + Q(s) exp(-s tau)"
+        )
+    n = dde.order
+    identity = np.eye(n)
+    eig = np.abs(np.linalg.eigvals(dde.A))
+    eig = eig[eig > 0]
+    radius = float(np.exp(np.mean(np.log(eig)))) if eig.size else 1.0
+    p = _characteristic_coefficients(lambda s: s * identity - dde.A, n, radius)
+    p[-1] = 1.0  # det(sI - A) is monic; drop the round-off in the leading coefficient
+    if rank == 0:
+        return QuasiPolynomial(p, np.zeros(1))
+    full = _characteristic_coefficients(lambda s: s * identity - dde.A - dde.B, n, radius)
+    q = full - p
+    q[-1] = 0.0  # the s**n terms cancel exactly
+    # Round-off left in coefficients that cancel exactly (e.g. Q(0) of the quarter car).
+    powers = radius ** np.arange(n + 1)
+    q[np.abs(q) * powers < 1e-13 * np.max(np.abs(p) * powers)] = 0.0
+    return QuasiPolynomial(p, q)
+
+
+def quarter_car_quasi_polynomial(car: QuarterCar) -> QuasiPolynomial:
+    """Closed form of eq. (16)-(17) of Wang et al. (2023).
+
+    ``P(s) = m1 m2 s^4 + (m1 + m2) c2 s^3 + (m2 k1 + m2 k2 + m1 k2) s^2 + k1 c2 s + k1 k2``
+    and ``Q(s) = c_r ((m1 + m2) s^3 + k1 s)``, in [kg^2/s^4] scale (not monic).
+    """
+    m1, m2 = car.unsprung_mass, car.sprung_mass
+    k1, k2 = car.tire_stiffness, car.suspension_stiffness
+    c2, cr = car.base_damping, car.adjustable_damping
+    stiffness_term = m2 * k1 + m2 * k2 + m1 * k2
+    p = [k1 * k2, k1 * c2, stiffness_term, (m1 + m2) * c2, m1 * m2]  # eq. (16)
+    q = [0.0, k1 * cr, 0.0, (m1 + m2) * cr]  # eq. (17)
+    return QuasiPolynomial(np.array(p), np.array(q))

@@ -1,0 +1,505 @@
+"""Exact delay-stability analysis of ``D(s, tau) = P(s) + Q(s) exp(-s tau)``.
+
+Section 3 of Wang, Luo & Zhang (2023), done in full:
+
+* tau = 0: Routh-Hurwitz on ``P + Q`` (eq. 5-7);
+* crossing frequencies: positive roots of
+  ``F(omega) = |P(i omega)|^2 - |Q(i omega)|^2`` (eq. 21), solved exactly as a
+  polynomial in ``u = omega^2``;
+* crossing phase ``theta`` from both ``cos theta`` and ``sin theta`` (eq. 23):
+  ``exp(-i theta) = -P(i omega) / Q(i omega)``, ``theta`` in [0, 2 pi);
+* critical delays ``tau_{i,k} = (theta_i + 2 k pi) / omega_i`` (eq. 24);
+* crossing direction ``sgn Re ds/dtau = sgn F'(omega_i)`` (eq. 25-30);
+* the full ordered sequence of stability switches up to ``tau_max`` and every
+  stable delay interval (the paper stops at the first);
+* the gain interval that is stable for every delay when ``Q`` scales with a
+  gain (``c_r`` for the quarter car): stable at tau = 0 and ``F`` without
+  positive root (conditions a, b; eq. 8-14), with exact boundaries.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.polynomial import polynomial as npoly
+
+from .model import QuarterCar, quarter_car_dde
+from .quasipoly import QuasiPolynomial, even_part_in_u, quasi_polynomial_from_dde
+from .realroots import real_roots
+from .routh import RouthTable, routh_table
+
+__all__ = [
+    "Crossing",
+    "StabilitySwitch",
+    "GainInterval",
+    "StabilityAnalysis",
+    "analyze_delay_stability",
+    "delay_independent_gain_intervals",
+    "zero_delay_stable_gains",
+    "quarter_car_stability",
+]
+
+TWO_PI = 2.0 * math.pi
+
+
+@dataclass(frozen=True)
+class Crossing:
+    """A pair of characteristic roots ``+-i omega`` on the imaginary axis.
+
+    Attributes
+    ----------
+    omega : float
+        Crossing frequency [rad/s], a positive root of ``F`` (eq. 21).
+    theta : float
+        ``omega * tau`` modulo ``2 pi`` at the crossing [rad], in [0, 2 pi) (eq. 23).
+    cos_theta, sin_theta : float
+        From eq. (23), ``exp(-i theta) = -P(i omega) / Q(i omega)``.
+    direction : int
+        ``sgn Re ds/dtau = sgn F'(omega)`` (eq. 30): +1 the pair moves into the
+        right half plane as tau grows, -1 it returns, 0 for a repeated root of
+        ``F`` (the pair touches the axis without crossing).
+    delays : list of float
+        ``tau_{i,k} = (theta + 2 k pi) / omega <= tau_max`` [s] (eq. 24).
+    repeated : bool
+        ``omega`` is a repeated root of ``F`` (degenerate).
+    q_vanishes : bool
+        ``Q(i omega) = P(i omega) = 0``: ``i omega`` is a root for every delay (degenerate).
+    """
+
+    omega: float
+    theta: float
+    cos_theta: float
+    sin_theta: float
+    direction: int
+    delays: list[float]
+    repeated: bool = False
+    q_vanishes: bool = False
+
+    @property
+    def frequency_hz(self) -> float:
+        """Crossing frequency [Hz]."""
+        return self.omega / TWO_PI
+
+    @property
+    def period_of_delays(self) -> float:
+        """Spacing ``2 pi / omega`` of successive critical delays [s] (eq. 34)."""
+        return TWO_PI / self.omega
+
+    def to_dict(self) -> dict:
+        return {
+            "omega": self.omega,
+            "frequency_hz": self.frequency_hz,
+            "theta": self.theta,
+            "cos_theta": self.cos_theta,
+            "sin_theta": self.sin_theta,
+            "direction": self.direction,
+            "delays": list(self.delays),
+            "repeated": self.repeated,
+            "q_vanishes": self.q_vanishes,
+        }
+
+
+@dataclass(frozen=True)
+class StabilitySwitch:
+    """Roots crossing the imaginary axis at delay ``tau`` [s].
+
+    ``unstable_roots_after`` counts right-half-plane roots just after ``tau``.
+    """
+
+    tau: float
+    omega: float
+    direction: int
+    unstable_roots_after: int
+
+    def to_dict(self) -> dict:
+        return {
+            "tau": self.tau,
+            "omega": self.omega,
+            "direction": self.direction,
+            "unstable_roots_after": self.unstable_roots_after,
+        }
+
+
+@dataclass(frozen=True)
+class GainInterval:
+    """An interval of a gain (e.g. ``c_r`` [N*s/m]); ``hi`` may be ``inf``."""
+
+    lo: float
+    hi: float
+    lo_closed: bool = True
+    hi_closed: bool = False
+
+    def __contains__(self, g: float) -> bool:
+        above = g >= self.lo if self.lo_closed else g > self.lo
+        below = g <= self.hi if self.hi_closed else g < self.hi
+        return above and below
+
+    def to_list(self) -> list[float | None]:
+        return [self.lo, None if math.isinf(self.hi) else self.hi]
+
+    def to_dict(self) -> dict:
+        return {
+            "lo": self.lo,
+            "hi": None if math.isinf(self.hi) else self.hi,
+            "lo_closed": self.lo_closed,
+            "hi_closed": self.hi_closed,
+        }
+
+
+@dataclass
+class StabilityAnalysis:
+    """Result of :func:`analyze_delay_stability`.
+
+    Attributes
+    ----------
+    tau_max : float
+        Delay range analysed, [0, tau_max] [s].
+    routh : RouthTable
+        Table of ``D(s, 0)`` (eq. 5-7).
+    tau0_stable : bool
+        Every root of ``D(s, 0)`` has negative real part.
+    crossings : list of Crossing
+        Sorted by ``omega`` descending, as eq. (31).
+    switches : list of StabilitySwitch
+        Every crossing event with ``0 <= tau <= tau_max``, in delay order.
+    stable_delay_intervals : list of (float, float)
+        Every delay interval [s] within [0, tau_max] where all roots have
+        negative real part. Interior endpoints are crossing delays, where a
+        pair sits on the imaginary axis (marginal, not asymptotically stable).
+    critical_delay : float or None
+        Smallest delay [s] at which the system is not asymptotically stable
+        (0 when tau = 0 is unstable); ``None`` if none up to ``tau_max``.
+    delay_independent : bool
+        Stable for every tau >= 0: stable at tau = 0 and ``F`` has no positive root.
+    notes : list of str
+        Degenerate cases met (repeated roots of F, Q(i omega) = 0, unstable at tau = 0, ...).
+    delay_independent_gain : list of GainInterval or None
+        For a gain-scaled ``Q`` (``c_r``), the gain set stable for all delays.
+    """
+
+    tau_max: float
+    routh: RouthTable
+    tau0_stable: bool
+    crossings: list[Crossing]
+    switches: list[StabilitySwitch]
+    stable_delay_intervals: list[tuple[float, float]]
+    critical_delay: float | None
+    delay_independent: bool
+    unstable_roots_tau0: int
+    notes: list[str] = field(default_factory=list)
+    delay_independent_gain: list[GainInterval] | None = None
+    gain_name: str = "gain"
+
+    def unstable_roots_at(self, tau: float) -> int:
+        """Right-half-plane roots just after delay ``tau`` [s] (at ``tau`` for non-crossing delays)."""
+        count = self.unstable_roots_tau0
+        for sw in self.switches:
+            if sw.tau <= tau and not (sw.tau == tau == 0.0):
+                count = sw.unstable_roots_after
+        return count
+
+    def is_stable_at(self, tau: float) -> bool:
+        """Asymptotic stability at delay ``tau`` [s], ``0 <= tau <= tau_max``."""
+        if not 0.0 <= tau <= self.tau_max:
+            raise ValueError(f"tau={tau} outside the analysed range [0, {self.tau_max}]")
+        if any(sw.tau == tau for sw in self.switches):
+            return False  # a root pair is on the imaginary axis
+        if tau == 0.0:
+            return self.tau0_stable
+        return self.unstable_roots_at(tau) == 0 and not any(c.q_vanishes for c in self.crossings)
+
+    def to_dict(self) -> dict:
+        out = {
+            "tau_max": self.tau_max,
+            "tau0_stable": self.tau0_stable,
+            "unstable_roots_tau0": self.unstable_roots_tau0,
+            "routh_first_column": self.routh.first_column,
+            "delay_independent": self.delay_independent,
+            "crossings": [c.to_dict() for c in self.crossings],
+            "switches": [s.to_dict() for s in self.switches],
+            "critical_delay": self.critical_delay,
+            "stable_delay_intervals": [list(iv) for iv in self.stable_delay_intervals],
+            "notes": list(self.notes),
+        }
+        if self.delay_independent_gain is not None:
+            key = f"delay_independent_{self.gain_name}"
+            out[key] = [iv.to_list() for iv in self.delay_independent_gain]
+            out[key + "_detail"] = [iv.to_dict() for iv in self.delay_independent_gain]
+        return out
+
+
+def _crossing(
+    qp: QuasiPolynomial, u: float, repeated: bool, dF_du: float, tau_max: float, notes: list[str]
+) -> Crossing:
+    omega = math.sqrt(u)
+    s = 1j * omega
+    P, Q = complex(qp.P(s)), complex(qp.Q(s))
+    scale = max(abs(P), 1e-300)
+    if abs(Q) <= 1e-12 * max(scale, float(npoly.polyval(omega, np.abs(qp.q)))):
+        notes.append(
+            f"Q(i omega) = 0 at omega = {omega:.6g} rad/s: i omega is a root for every delay "
+            "(no crossing, the system is never asymptotically stable)"
+        )
+        return Crossing(omega, float("nan"), float("nan"), float("nan"), 0, [], repeated, True)
+    z = -P / Q  # exp(-i theta), eq. (18)
+    z /= abs(z)
+    cos_t, sin_t = z.real, -z.imag  # eq. (23)
+    theta = math.atan2(sin_t, cos_t) % TWO_PI
+    if theta >= TWO_PI:  # -0.0 % 2 pi rounds to 2 pi
+        theta = 0.0
+    if repeated:
+        direction = 0
+        notes.append(
+            f"omega = {omega:.6g} rad/s is a repeated root of F: the root pair touches the "
+            "imaginary axis at its delays without crossing (marginal there)"
+        )
+    else:
+        direction = 1 if dF_du > 0 else -1  # sgn F'(omega) = sgn dF/du for omega > 0, eq. (30)
+    delays = []
+    k = 0
+    while True:
+        t = (theta + TWO_PI * k) / omega  # eq. (24)
+        if t > tau_max:
+            break
+        delays.append(t)
+        k += 1
+    return Crossing(omega, theta, cos_t, sin_t, direction, delays, repeated, False)
+
+
+def analyze_delay_stability(qp: QuasiPolynomial, tau_max: float = 1.0) -> StabilityAnalysis:
+    """Every stability switch and stable delay interval of ``P + Q exp(-s tau)`` on [0, tau_max].
+
+    Parameters
+    ----------
+    qp : QuasiPolynomial
+        Retarded quasi-polynomial (``deg Q < deg P``).
+    tau_max : float
+        Largest delay of interest [s], > 0.
+
+    Returns
+    -------
+    StabilityAnalysis
+    """
+    if not (isinstance(tau_max, (int, float)) and math.isfinite(tau_max) and tau_max > 0):
+        raise ValueError(f"tau_max must be a finite number > 0 [s], got {tau_max!r}")
+    if not qp.is_retarded:
+        raise ValueError("only retarded quasi-polynomials (deg Q < deg P) are supported")
+    tau_max = float(tau_max)
+    notes: list[str] = []
+    routh = routh_table(qp.at_zero_delay())
+    n0 = routh.unstable_roots
+    if not routh.stable:
+        notes.append(
+            f"unstable at tau = 0 ({n0} root(s) with Re s > 0"
+            + (
+                f", {routh.imaginary_axis_roots} on the imaginary axis"
+                if routh.imaginary_axis_roots
+                else ""
+            )
+            + "); stability windows, if any, come from crossings back to the left"
+        )
+    if abs(qp.P(0.0) + qp.Q(0.0)) == 0.0:
+        notes.append("D(0, tau) = 0: s = 0 is a root for every delay")
+
+    F = qp.crossing_polynomial()
+    dF = npoly.polyder(F)
+    crossings: list[Crossing] = []
+    if qp.has_delay_term:
+        for r in real_roots(F, 0.0):
+            crossings.append(
+                _crossing(qp, r.x, r.repeated, float(npoly.polyval(r.x, dF)), tau_max, notes)
+            )
+    crossings.sort(key=lambda c: c.omega, reverse=True)
+    if not crossings:
+        notes.append("F(omega) has no positive root: no stability switch at any delay")
+
+    events = sorted(
+        (t, c.omega, c.direction) for c in crossings if not c.q_vanishes for t in c.delays
+    )
+    switches: list[StabilitySwitch] = []
+    count = n0
+    for t, omega, direction in events:
+        count += 2 * direction
+        if count < 0:
+            raise RuntimeError(
+                f"inconsistent crossing count at tau={t:.6g} s (omega={omega:.6g}); "
+                "please report this parameter set"
+            )
+        switches.append(StabilitySwitch(t, omega, direction, count))
+
+    intervals = _stable_intervals(n0, routh.stable, switches, tau_max)
+    touching = sorted(t for c in crossings if c.direction == 0 for t in c.delays)
+    if touching:
+        notes.append(
+            "marginal delays where a root pair touches the imaginary axis: "
+            + ", ".join(f"{t:.6g}" for t in touching)
+            + " s"
+        )
+    never_stable = any(c.q_vanishes for c in crossings)
+    if never_stable:
+        intervals = []
+    if not routh.stable or never_stable:
+        critical = 0.0
+    elif switches:
+        critical = intervals[0][1]  # the first switch ends the window that starts at 0
+    else:
+        critical = None
+    delay_independent = routh.stable and not crossings
+    return StabilityAnalysis(
+        tau_max=tau_max,
+        routh=routh,
+        tau0_stable=routh.stable,
+        crossings=crossings,
+        switches=switches,
+        stable_delay_intervals=intervals,
+        critical_delay=critical,
+        delay_independent=delay_independent,
+        unstable_roots_tau0=n0,
+        notes=notes,
+    )
+
+
+def _stable_intervals(n0, tau0_stable, switches, tau_max):
+    """Delay intervals where the count of right-half-plane roots is zero."""
+    intervals: list[tuple[float, float]] = []
+    start = 0.0 if tau0_stable else None
+    count = n0
+    i = 0
+    while i < len(switches):
+        t = switches[i].tau
+        while i < len(switches) and switches[i].tau == t:  # coincident crossings
+            i += 1
+        after = switches[i - 1].unstable_roots_after
+        if count == 0 and start is not None and after != 0:
+            intervals.append((start, t))
+            start = None
+        elif count != 0 and after == 0:
+            start = t
+        elif count == 0 and after == 0 and start is not None:
+            # a pair touches the axis (or crosses out and back at once): marginal point
+            if t > start:
+                intervals.append((start, t))
+            start = t
+        count = after
+    if count == 0 and start is not None and start < tau_max:
+        intervals.append((start, tau_max))
+    return intervals
+
+
+def _odd_part_in_u(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``Im[A(i w) conj(B(i w))] / w`` as a polynomial in ``u = w^2``."""
+    b_minus = np.asarray(b, dtype=float) * (-1.0) ** np.arange(len(b))
+    prod = npoly.polymul(a, b_minus)
+    odd = prod[1::2]
+    return odd * (-1.0) ** np.arange(len(odd)) if odd.size else np.zeros(1)
+
+
+def zero_delay_stable_gains(p, q_unit) -> list[GainInterval]:
+    """Gains ``g >= 0`` for which ``P(s) + g Q1(s)`` is Hurwitz (tau = 0), exact boundaries.
+
+    A boundary is a gain where a root sits on the imaginary axis: ``s = 0``
+    (``P(0) + g Q1(0) = 0``) or ``s = i w`` with ``Im[P(iw) conj Q1(iw)] = 0``
+    and ``g = -Re[P(iw) / Q1(iw)]``; or where the degree drops.
+    """
+    p = np.asarray(p, dtype=float)
+    q = np.asarray(q_unit, dtype=float)
+    boundaries: set[float] = set()
+    if q[0] != 0.0:
+        g = -p[0] / q[0]
+        if g > 0:
+            boundaries.add(float(g))
+    for r in real_roots(_odd_part_in_u(p, q), 0.0):
+        s = 1j * math.sqrt(r.x)
+        qv = complex(npoly.polyval(s, q))
+        if abs(qv) == 0.0:
+            continue
+        g = -(complex(npoly.polyval(s, p)) / qv).real
+        if g > 0:
+            boundaries.add(float(g))
+    if len(q) == len(p) and q[-1] != 0:
+        g = -p[-1] / q[-1]
+        if g > 0:
+            boundaries.add(float(g))
+    edges = sorted(boundaries)
+
+    def stable(g: float) -> bool:
+        return routh_table(npoly.polyadd(p, g * q)).stable
+
+    points = [0.0, *edges]
+    intervals: list[GainInterval] = []
+    for i, lo in enumerate(points):
+        hi = points[i + 1] if i + 1 < len(points) else math.inf
+        mid = 0.5 * (lo + hi) if math.isfinite(hi) else 2.0 * lo + 1.0
+        if stable(mid):
+            lo_closed = stable(lo) if i == 0 else False
+            if intervals and intervals[-1].hi == lo and stable(lo):
+                intervals[-1] = GainInterval(intervals[-1].lo, hi, intervals[-1].lo_closed, False)
+            else:
+                intervals.append(GainInterval(lo, hi, lo_closed, False))
+    return intervals
+
+
+def _axis_ratio(p: np.ndarray, q: np.ndarray, u: float) -> float:
+    """``|P(iw)|^2 / |Q1(iw)|^2`` at ``u = w^2``, evaluated on the axis (fewer cancellations)."""
+    s = 1j * math.sqrt(u)
+    return float(abs(npoly.polyval(s, p)) ** 2 / abs(npoly.polyval(s, q)) ** 2)
+
+
+def delay_independent_gain_intervals(p, q_unit) -> list[GainInterval]:
+    """Gains ``g >= 0`` with ``P + g Q1 exp(-s tau)`` stable for every ``tau >= 0``.
+
+    Conditions a and b of the paper (eq. 8-14): stable at tau = 0 and
+    ``F_g(u) = A(u) - g^2 B(u)`` without a positive root, where ``A = |P|^2``,
+    ``B = |Q1|^2`` on the imaginary axis. A root exists iff ``g^2 >= A/B`` at
+    some ``u > 0``, so the bound is ``g* = sqrt(inf A/B)``, found exactly from
+    the stationary points ``A'B - AB' = 0``.
+    """
+    p = np.asarray(p, dtype=float)
+    q = np.asarray(q_unit, dtype=float)
+    zero_delay = zero_delay_stable_gains(p, q)
+    A = even_part_in_u(p, p)
+    B = even_part_in_u(q, q)
+    if not np.any(B):
+        return zero_delay
+    candidates: list[tuple[float, bool]] = []  # (value of A/B, attained at u > 0)
+    for r in real_roots(B, 0.0):
+        if abs(npoly.polyval(r.x, A)) <= 1e-12 * npoly.polyval(r.x, np.abs(A)):
+            candidates.append((0.0, True))  # P and Q1 vanish together on the axis
+    stationary = npoly.polysub(
+        npoly.polymul(npoly.polyder(A), B), npoly.polymul(A, npoly.polyder(B))
+    )
+    for r in real_roots(stationary, 0.0):
+        if npoly.polyval(r.x, B) > 0:
+            candidates.append((_axis_ratio(p, q, r.x), True))
+    if B[0] > 0:
+        candidates.append((float(A[0] / B[0]), False))
+    if len(A) == len(B):
+        candidates.append((float(A[-1] / B[-1]), False))
+    if not candidates:
+        return zero_delay
+    ratio, attained = min(candidates, key=lambda c: (c[0], not c[1]))
+    bound = math.sqrt(max(ratio, 0.0))
+    out = []
+    for iv in zero_delay:
+        lo, hi = iv.lo, min(iv.hi, bound)
+        hi_closed = (not attained) if hi == bound and bound < iv.hi else iv.hi_closed
+        if hi > lo or (hi == lo and iv.lo_closed and hi_closed):
+            out.append(GainInterval(lo, hi, iv.lo_closed, hi_closed))
+    return out
+
+
+def quarter_car_stability(car: QuarterCar, tau_max: float = 1.0) -> StabilityAnalysis:
+    """Full delay-stability analysis of the quarter car (sections 3.1-3.2 of the paper).
+
+    The quasi-polynomial is derived from the car's linear DDE form; the
+    delay-independent interval of ``c_r`` [N*s/m] is attached as
+    ``delay_independent_gain`` (JSON key ``delay_independent_cr``).
+    """
+    qp = quasi_polynomial_from_dde(quarter_car_dde(car))
+    result = analyze_delay_stability(qp, tau_max)
+    unit = quasi_polynomial_from_dde(quarter_car_dde(car.with_adjustable_damping(1.0)))
+    result.delay_independent_gain = delay_independent_gain_intervals(unit.p, unit.q)
+    result.gain_name = "cr"
+    return result
