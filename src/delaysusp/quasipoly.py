@@ -61,7 +61,7 @@ class QuasiPolynomial:
 
     @property
     def is_retarded(self) -> bool:
-        """True when ``deg Q < deg P`` (retarded type: finitely many roots in any right half plane)."""
+        """True when ``deg Q < deg P`` (retarded: finitely many roots in any right half plane)."""
         return not np.any(self.q) or len(self.q) < len(self.p)
 
     @property

@@ -193,7 +193,7 @@ class StabilityAnalysis:
     gain_name: str = "gain"
 
     def unstable_roots_at(self, tau: float) -> int:
-        """Right-half-plane roots just after delay ``tau`` [s] (at ``tau`` for non-crossing delays)."""
+        """Right-half-plane roots just after delay ``tau`` [s] (at it, if no crossing there)."""
         count = self.unstable_roots_tau0
         for sw in self.switches:
             if sw.tau <= tau and not (sw.tau == tau == 0.0):
