@@ -168,13 +168,15 @@ def quasi_polynomial_from_dde(dde: LinearDDE) -> QuasiPolynomial:
     radius = float(np.exp(np.mean(np.log(eig)))) if eig.size else 1.0
     p = _characteristic_coefficients(lambda s: s * identity - dde.A, n, radius)
     p[-1] = 1.0  # det(sI - A) is monic; drop the round-off in the leading coefficient
+    powers = radius ** np.arange(n + 1)
+    # Coefficients that vanish exactly (e.g. odd powers when there is no damping) come
+    # back as round-off: zero those far below the largest balanced term.
+    p[np.abs(p) * powers < 1e-13 * np.max(np.abs(p) * powers)] = 0.0
     if rank == 0:
         return QuasiPolynomial(p, np.zeros(1))
     full = _characteristic_coefficients(lambda s: s * identity - dde.A - dde.B, n, radius)
     q = full - p
     q[-1] = 0.0  # the s**n terms cancel exactly
-    # Round-off left in coefficients that cancel exactly (e.g. Q(0) of the quarter car).
-    powers = radius ** np.arange(n + 1)
     q[np.abs(q) * powers < 1e-13 * np.max(np.abs(p) * powers)] = 0.0
     return QuasiPolynomial(p, q)
 

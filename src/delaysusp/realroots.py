@@ -19,7 +19,7 @@ from scipy.optimize import brentq
 
 __all__ = ["RealRoot", "real_roots", "cauchy_bound"]
 
-_TOUCH_RTOL = 1e-10
+_TOUCH_RTOL = 1e-12  # |p(x)| at a critical point, relative to sum |c_k x^k|: round-off level
 
 
 @dataclass(frozen=True)
@@ -62,7 +62,12 @@ def _isolate(c: np.ndarray, lo: float, hi: float) -> list[RealRoot]:
     for a, b, fa, fb in zip(points[:-1], points[1:], values[:-1], values[1:], strict=True):
         if fa == 0.0 or fb == 0.0 or np.sign(fa) == np.sign(fb):
             continue
-        x = brentq(lambda t: npoly.polyval(t, c), a, b, xtol=1e-300, rtol=4 * np.finfo(float).eps)
+        # Near the root p(x) is round-off noise; stop at a relative bracket of a few ulps.
+        x = brentq(
+            lambda t: npoly.polyval(t, c), a, b,
+            xtol=4e-16 * max(abs(a), abs(b)), rtol=4 * np.finfo(float).eps,
+            maxiter=400, disp=False,
+        )
         roots.append(RealRoot(float(x)))
     # Touching zeros (even multiplicity) and exact zeros at critical points.
     for x, fx in zip(points[1:-1], values[1:-1], strict=True):

@@ -444,7 +444,10 @@ def zero_delay_stable_gains(p, q_unit) -> list[GainInterval]:
 def _axis_ratio(p: np.ndarray, q: np.ndarray, u: float) -> float:
     """``|P(iw)|^2 / |Q1(iw)|^2`` at ``u = w^2``, evaluated on the axis (fewer cancellations)."""
     s = 1j * math.sqrt(u)
-    return float(abs(npoly.polyval(s, p)) ** 2 / abs(npoly.polyval(s, q)) ** 2)
+    pv = abs(npoly.polyval(s, p))
+    if pv <= 1e-12 * npoly.polyval(abs(s), np.abs(p)):
+        return 0.0  # P(i w) = 0 up to round-off: an undamped mode (no instantaneous damping)
+    return float(pv**2 / abs(npoly.polyval(s, q)) ** 2)
 
 
 def delay_independent_gain_intervals(p, q_unit) -> list[GainInterval]:
