@@ -1,0 +1,105 @@
+"""ISO 2631-1 frequency weighting W_k and weighted RMS acceleration (ride comfort).
+
+The weighting is the product of four analogue filters, ISO 2631-1:1997
+Annex A, Table A.2 / eq. (A.1)-(A.4), with the W_k parameters
+f1 = 0.4, f2 = 100, f3 = f4 = 12.5 Hz, Q4 = 0.63, f5 = 2.37 Hz, Q5 = 0.91,
+f6 = 3.35 Hz, Q6 = 0.91, Q1 = Q2 = 1/sqrt(2)::
+
+    band limiting (high pass)  H_h = s^2 / (s^2 + w1 s / Q1 + w1^2)
+    band limiting (low pass)   H_l = w2^2 / (s^2 + w2 s / Q2 + w2^2)
+    a-v transition             H_t = (1 + s/w3) / (1 + s/(Q4 w4) + s^2/w4^2)
+    upward step                H_s = (1 + s/(Q5 w5) + s^2/w5^2) / (1 + s/(Q6 w6) + s^2/w6^2)
+                                     * (w5 / w6)^2
+
+with ``w_i = 2 pi f_i``. W_k weights vertical whole-body vibration for
+comfort (seated, z axis). The weighted RMS acceleration ``a_w`` [m/s^2] is
+the RMS of the filtered signal (ISO 2631-1 eq. 1).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy import signal as sps
+
+__all__ = [
+    "WK_PARAMETERS",
+    "wk_weighting",
+    "wk_transfer_function",
+    "weighted_rms",
+    "weighted_rms_from_psd",
+]
+
+#: ISO 2631-1:1997 Table A.1 parameters of W_k [Hz] and quality factors.
+WK_PARAMETERS = {
+    "f1": 0.4,
+    "f2": 100.0,
+    "Q1": 1.0 / math.sqrt(2.0),
+    "f3": 12.5,
+    "f4": 12.5,
+    "Q4": 0.63,
+    "f5": 2.37,
+    "Q5": 0.91,
+    "f6": 3.35,
+    "Q6": 0.91,
+}
+
+
+def wk_transfer_function() -> tuple[np.ndarray, np.ndarray]:
+    """Numerator and denominator of W_k(s) (descending powers of s, s in [rad/s])."""
+    p = WK_PARAMETERS
+    w1, w2, w3, w4, w5, w6 = (2 * math.pi * p[k] for k in ("f1", "f2", "f3", "f4", "f5", "f6"))
+    q1, q4, q5, q6 = p["Q1"], p["Q4"], p["Q5"], p["Q6"]
+    num_h, den_h = [1.0, 0.0, 0.0], [1.0, w1 / q1, w1**2]
+    num_l, den_l = [w2**2], [1.0, w2 / q1, w2**2]
+    num_t, den_t = [1.0 / w3, 1.0], [1.0 / w4**2, 1.0 / (q4 * w4), 1.0]
+    gain_s = (w5 / w6) ** 2
+    num_s = gain_s * np.array([1.0 / w5**2, 1.0 / (q5 * w5), 1.0])
+    den_s = [1.0 / w6**2, 1.0 / (q6 * w6), 1.0]
+    num = np.polymul(np.polymul(num_h, num_l), np.polymul(num_t, num_s))
+    den = np.polymul(np.polymul(den_h, den_l), np.polymul(den_t, den_s))
+    return num, den
+
+
+def wk_weighting(frequencies_hz) -> np.ndarray:
+    """Complex W_k gain at ``frequencies_hz`` [Hz] (|W_k| = 1.054 near 6.3 Hz)."""
+    num, den = wk_transfer_function()
+    s = 2j * np.pi * np.asarray(frequencies_hz, dtype=float)
+    return np.polyval(num, s) / np.polyval(den, s)
+
+
+def weighted_rms(acceleration, dt: float) -> float:
+    """W_k-weighted RMS of an acceleration record [m/s^2] sampled every ``dt`` [s].
+
+    The analogue filter is applied exactly for a piecewise-linear input
+    (:func:`scipy.signal.lsim`), starting from rest.
+    """
+    a = np.asarray(acceleration, dtype=float)
+    if a.ndim != 1 or a.size < 2:
+        raise ValueError("acceleration must be a 1-D record of at least 2 samples")
+    if not (np.isfinite(dt) and dt > 0):
+        raise ValueError(f"dt must be > 0 [s], got {dt!r}")
+    if not np.all(np.isfinite(a)):
+        raise ValueError("acceleration record contains non-finite values")
+    num, den = wk_transfer_function()
+    t = np.arange(a.size) * dt
+    _, y, _ = sps.lsim((num, den), a, t)
+    return float(np.sqrt(np.mean(y**2)))
+
+
+def weighted_rms_from_psd(frequencies_hz, response, input_psd) -> float:
+    """``a_w = sqrt(int |W_k H|^2 G_q df)`` for a stationary random input.
+
+    Parameters
+    ----------
+    frequencies_hz : array_like
+        Frequency grid [Hz] (trapezoidal integration).
+    response : array_like
+        Complex or absolute gain from the input to body acceleration [(m/s^2)/m].
+    input_psd : array_like
+        One-sided PSD of the input in the time-frequency domain [m^2/Hz].
+    """
+    f = np.asarray(frequencies_hz, dtype=float)
+    integrand = np.abs(wk_weighting(f) * np.asarray(response)) ** 2 * np.asarray(input_psd)
+    return float(np.sqrt(np.trapezoid(integrand, f)))

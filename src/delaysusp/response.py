@@ -1,0 +1,111 @@
+"""Exact frequency response of a linear system with a delayed term.
+
+``H(i w) = (C + C_d e^{-i w tau}) (i w I - A - B e^{-i w tau})^{-1} E + D``, no
+Padé approximation. For the quarter car (:func:`delaysusp.model.quarter_car_dde`)
+the outputs are body acceleration [(m/s^2)/m], suspension travel [m/m] and
+dynamic tire load [N/m] per metre of road displacement.
+
+An unstable system has no steady state: the response is still defined (it is
+the Fourier transform of the impulse response only when stable), and the
+result carries ``stable`` and the analysis that decided it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .model import LinearDDE, QuarterCar, quarter_car_dde
+from .quasipoly import quasi_polynomial_from_dde
+from .stability import analyze_delay_stability
+
+__all__ = ["FrequencyResponse", "frequency_response", "quarter_car_frequency_response"]
+
+
+@dataclass(frozen=True, eq=False)
+class FrequencyResponse:
+    """Complex frequency response from the input to every output.
+
+    Attributes
+    ----------
+    frequencies_hz : numpy.ndarray
+        Frequencies [Hz].
+    tau : float
+        Delay [s].
+    responses : dict of str to numpy.ndarray
+        Complex gain per output name (quarter car: body_acceleration
+        [(m/s^2)/m], suspension_travel [m/m], tire_load [N/m]).
+    stable : bool
+        Every characteristic root has Re s < 0 at this delay; if False the
+        response is not a steady state.
+    """
+
+    frequencies_hz: np.ndarray
+    tau: float
+    responses: dict[str, np.ndarray]
+    stable: bool
+
+    def gain(self, name: str) -> np.ndarray:
+        """``|H|`` of one output."""
+        return np.abs(self.responses[name])
+
+    def phase_deg(self, name: str) -> np.ndarray:
+        """Unwrapped phase of one output [deg]."""
+        return np.degrees(np.unwrap(np.angle(self.responses[name])))
+
+    def to_dict(self) -> dict:
+        out = {
+            "frequencies_hz": self.frequencies_hz.tolist(),
+            "tau": self.tau,
+            "stable": self.stable,
+        }
+        for name, h in self.responses.items():
+            out[name] = np.abs(h).tolist()
+            out[name + "_phase_deg"] = self.phase_deg(name).tolist()
+        if not self.stable:
+            out["warning"] = "unstable at this delay: the frequency response is not a steady state"
+        return out
+
+
+def frequency_response(
+    dde: LinearDDE, tau: float, frequencies_hz, *, input_index: int = 0
+) -> FrequencyResponse:
+    """Exact ``H(i w)`` of ``dde`` at delay ``tau`` [s] for ``frequencies_hz`` [Hz].
+
+    Parameters
+    ----------
+    dde : LinearDDE
+        System with outputs (``C``, ``C_delayed``, ``D``).
+    tau : float
+        Delay [s], >= 0.
+    frequencies_hz : array_like
+        Frequencies [Hz], >= 0.
+    input_index : int
+        Which input column of ``E`` drives the system.
+    """
+    if not (np.isfinite(tau) and tau >= 0):
+        raise ValueError(f"tau must be a finite number >= 0 [s], got {tau!r}")
+    f = np.atleast_1d(np.asarray(frequencies_hz, dtype=float))
+    if not np.all(np.isfinite(f)) or np.any(f < 0):
+        raise ValueError("frequencies must be finite and >= 0 [Hz]")
+    s = 2j * np.pi * f
+    z = np.exp(-s * tau)
+    n = dde.order
+    # Batched solve: (s I - A - B z) X = E for every frequency at once.
+    system = s[:, None, None] * np.eye(n) - dde.A[None] - dde.B[None] * z[:, None, None]
+    rhs = np.broadcast_to(dde.E[:, input_index], (len(f), n))[..., None]
+    x = np.linalg.solve(system, rhs)[..., 0]  # (nf, n)
+    y = x @ dde.C.T + (x * z[:, None]) @ dde.C_delayed.T + dde.D[:, input_index][None, :]
+    names = dde.output_names or tuple(f"y{i}" for i in range(y.shape[1]))
+    stable = analyze_delay_stability(quasi_polynomial_from_dde(dde), max(tau, 1e-12)).is_stable_at(
+        tau
+    )
+    return FrequencyResponse(f, float(tau), {k: y[:, i] for i, k in enumerate(names)}, stable)
+
+
+def quarter_car_frequency_response(
+    car: QuarterCar, tau: float, frequencies_hz
+) -> FrequencyResponse:
+    """:func:`frequency_response` of the quarter car, road displacement to its three outputs."""
+    return frequency_response(quarter_car_dde(car), tau, frequencies_hz)
