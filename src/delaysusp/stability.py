@@ -447,7 +447,8 @@ def _axis_ratio(p: np.ndarray, q: np.ndarray, u: float) -> float:
     pv = abs(npoly.polyval(s, p))
     if pv <= 1e-12 * npoly.polyval(abs(s), np.abs(p)):
         return 0.0  # P(i w) = 0 up to round-off: an undamped mode (no instantaneous damping)
-    return float(pv**2 / abs(npoly.polyval(s, q)) ** 2)
+    qv = abs(npoly.polyval(s, q))
+    return float(pv**2 / qv**2) if qv > 0 else math.inf
 
 
 def delay_independent_gain_intervals(p, q_unit) -> list[GainInterval]:

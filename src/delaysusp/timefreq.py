@@ -307,7 +307,7 @@ def band_power(spec: Spectrogram, bands: list[tuple[float, float]]) -> BandPower
     top = max(hi for _, hi in bands)
     power, energy = [], []
     for lo, hi in bands:
-        mask = (f >= lo) & ((f < hi) | ((hi == top) & (f <= hi)))
+        mask = (f >= lo) & ((f < hi) | ((hi == top) & (f <= hi * (1 + 1e-12))))
         e_t = spec.energy[mask].sum(axis=0)
         energy.append(e_t.sum())
         power.append(e_t / spec.delta_t)
