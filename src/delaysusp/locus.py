@@ -1,0 +1,117 @@
+"""Root locus in the delay: rightmost characteristic roots tracked over tau."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+
+from .model import LinearDDE
+from .quasipoly import QuasiPolynomial
+from .roots import characteristic_roots
+
+__all__ = ["RootLocus", "root_locus"]
+
+
+@dataclass(frozen=True)
+class RootLocus:
+    """Rightmost roots at each delay of a grid.
+
+    Attributes
+    ----------
+    taus : ndarray, shape (T,)
+        Delays [s].
+    roots : ndarray of complex, shape (T, count)
+        Roots with ``Im s >= 0``; column ``j`` follows one branch (matched to
+        the nearest root at the previous delay), not a fixed rank.
+    spectral_abscissa : ndarray, shape (T,)
+        Largest real part at each delay [1/s].
+    max_residual : ndarray, shape (T,)
+        Largest backward error at each delay [-].
+    nodes : ndarray of int, shape (T,)
+        Discretization size used at each delay.
+    converged : ndarray of bool, shape (T,)
+    """
+
+    taus: np.ndarray
+    roots: np.ndarray
+    spectral_abscissa: np.ndarray
+    max_residual: np.ndarray
+    nodes: np.ndarray
+    converged: np.ndarray
+
+    def sign_changes(self) -> np.ndarray:
+        """Delays [s] between grid points where the spectral abscissa changes sign
+        (linear interpolation)."""
+        a, t = self.spectral_abscissa, self.taus
+        idx = np.flatnonzero(np.sign(a[:-1]) * np.sign(a[1:]) < 0)
+        return t[idx] - a[idx] * (t[idx + 1] - t[idx]) / (a[idx + 1] - a[idx])
+
+    def to_dict(self) -> dict:
+        return {
+            "tau": self.taus.tolist(),
+            "spectral_abscissa": self.spectral_abscissa.tolist(),
+            "roots": [
+                [{"re": float(r.real), "im": float(r.imag)} for r in row] for row in self.roots
+            ],
+            "max_residual": self.max_residual.tolist(),
+            "nodes": self.nodes.tolist(),
+            "converged": self.converged.tolist(),
+        }
+
+
+def root_locus(
+    system: LinearDDE | QuasiPolynomial,
+    taus,
+    count: int = 4,
+    *,
+    progress: Callable | None = None,
+) -> RootLocus:
+    """Track the ``count`` rightmost roots (``Im >= 0``) over the delays ``taus``.
+
+    Parameters
+    ----------
+    system : LinearDDE or QuasiPolynomial
+    taus : array_like
+        Delays [s], >= 0, in the order to track.
+    count : int
+        Roots per delay.
+    progress : callable, optional
+        ``progress(iterable, total=..., desc=...)`` wrapper.
+
+    Returns
+    -------
+    RootLocus
+    """
+    taus = np.asarray(taus, dtype=float).reshape(-1)
+    if taus.size == 0:
+        raise ValueError("taus must not be empty")
+    T = taus.size
+    roots = np.full((T, count), np.nan + 0j)
+    abscissa = np.empty(T)
+    resid = np.empty(T)
+    nodes = np.empty(T, dtype=int)
+    conv = np.empty(T, dtype=bool)
+    it = range(T)
+    if progress is not None:
+        it = progress(it, total=T, desc="root locus")
+    prev = None
+    for k in it:
+        r = characteristic_roots(system, float(taus[k]), count)
+        row = np.full(count, np.nan + 0j)
+        row[: len(r.roots)] = r.roots
+        if prev is not None:
+            # match branches to the previous delay (Hungarian assignment on distance)
+            cost = np.abs(prev[:, None] - row[None, :])
+            cost = np.where(np.isfinite(cost), cost, 1e300)
+            _, cols = linear_sum_assignment(cost)
+            row = row[cols]
+        roots[k] = row
+        prev = row
+        abscissa[k] = r.spectral_abscissa
+        resid[k] = float(np.max(r.residuals, initial=0.0))
+        nodes[k] = r.nodes
+        conv[k] = r.converged
+    return RootLocus(taus, roots, abscissa, resid, nodes, conv)

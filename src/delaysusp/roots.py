@@ -1,0 +1,541 @@
+"""Rightmost characteristic roots of ``x' = A x + B x(t - tau)``.
+
+Two stages, as TRACE-DDE and DDE-BIFTOOL do it [1]_ [2]_:
+
+1. **Pseudospectral collocation** of the infinitesimal generator of the
+   solution semigroup on ``C([-tau, 0], R^n)``: the state is represented by
+   its values at the ``N + 1`` Chebyshev extremal nodes
+   ``theta_j = tau (cos(j pi / N) - 1) / 2`` (``theta_0 = 0``). The rows
+   ``j >= 1`` are the Chebyshev differentiation matrix (``d/dtheta``); the
+   row ``j = 0`` is the splicing condition ``x'(0) = A x(0) + B x(-tau)``.
+   The eigenvalues of this ``n (N + 1)`` square matrix converge
+   spectrally to the rightmost characteristic roots [1]_.
+2. **Newton refinement** of each wanted eigenvalue on the characteristic
+   equation ``det M(s) = 0``, ``M(s) = s I - A - B exp(-s tau)`` (eq. 3-4 of
+   the paper for the quarter car), with Jacobi's formula
+   ``(det M)' / det M = tr(M^{-1} M')`` so that the step is
+   ``s <- s - 1 / tr(M(s)^{-1} M'(s))``, ``M' = I + tau B exp(-s tau)``.
+
+The discretization size ``N`` is chosen from the scale of the wanted roots
+and then *checked*: ``N`` grows until the wanted eigenvalues agree with those
+of a finer discretization (roots with large ``|Im s| tau`` need more nodes).
+The residual reported for every root is the normwise backward error of the
+nonlinear eigenproblem [3]_,
+``sigma_min(M(s)) / (|s| + ||A||_2 + ||B||_2 |exp(-s tau)|)``.
+
+References
+----------
+.. [1] Breda D., Maset S., Vermiglio R. "Pseudospectral differencing methods
+   for characteristic roots of delay differential equations". SIAM J. Sci.
+   Comput. 27(2): 482-495, 2005. DOI 10.1137/030601600
+.. [2] Engelborghs K., Luzyanina T., Roose D. "Numerical bifurcation analysis
+   of delay differential equations using DDE-BIFTOOL". ACM TOMS 28(1): 1-21,
+   2002. DOI 10.1145/513001.513002
+.. [3] Tisseur F. "Backward error and condition of polynomial eigenvalue
+   problems". Linear Algebra Appl. 309: 339-361, 2000.
+   DOI 10.1016/S0024-3795(99)00063-4
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.linalg
+
+from .model import LinearDDE
+from .quasipoly import QuasiPolynomial
+
+__all__ = [
+    "CharacteristicRoots",
+    "characteristic_roots",
+    "collocation_matrix",
+    "chebyshev_nodes",
+    "newton_refine",
+    "backward_error",
+    "rhp_radius",
+    "count_unstable_roots",
+    "dde_from_quasi_polynomial",
+    "MAX_NODES",
+]
+
+#: Largest discretization size tried before giving up (matrix of size n (N + 1)).
+MAX_NODES = 320
+_EIG_RTOL = 1e-7  # agreement of wanted eigenvalues between two discretizations
+_NEWTON_MAXITER = 30
+
+
+# ---------------------------------------------------------------------------
+# discretization
+# ---------------------------------------------------------------------------
+
+
+def chebyshev_nodes(nodes: int, tau: float) -> tuple[np.ndarray, np.ndarray]:
+    """Chebyshev extremal nodes on [-tau, 0] and the differentiation matrix.
+
+    Parameters
+    ----------
+    nodes : int
+        ``N >= 1``; there are ``N + 1`` nodes.
+    tau : float
+        Delay [s], > 0.
+
+    Returns
+    -------
+    theta : ndarray, shape (N + 1,)
+        ``theta_j = tau (cos(j pi / N) - 1) / 2`` [s], from 0 down to -tau.
+    D : ndarray, shape (N + 1, N + 1)
+        ``d/dtheta`` of the interpolating polynomial at the nodes [1/s]
+        (Trefethen, *Spectral Methods in MATLAB*, 2000, program ``cheb``).
+    """
+    N = int(nodes)
+    if N < 1:
+        raise ValueError(f"nodes must be >= 1, got {nodes!r}")
+    j = np.arange(N + 1)
+    x = np.cos(np.pi * j / N)
+    c = np.where((j == 0) | (j == N), 2.0, 1.0) * (-1.0) ** j
+    dx = x[:, None] - x[None, :]
+    D = np.outer(c, 1.0 / c) / (dx + np.eye(N + 1))
+    D -= np.diag(D.sum(axis=1))  # negative-sum trick, Trefethen eq. (6.6)
+    theta = tau * (x - 1.0) / 2.0
+    return theta, D * (2.0 / tau)
+
+
+def collocation_matrix(dde: LinearDDE, tau: float, nodes: int) -> np.ndarray:
+    """Pseudospectral approximation of the infinitesimal generator [1]_.
+
+    Parameters
+    ----------
+    dde : LinearDDE
+        System ``x' = A x + B x(t - tau)``.
+    tau : float
+        Delay [s], > 0.
+    nodes : int
+        Discretization size ``N``.
+
+    Returns
+    -------
+    ndarray, shape (n (N + 1), n (N + 1))
+        Block row 0: ``[A, 0, ..., 0, B]`` (``theta_0 = 0``, ``theta_N = -tau``);
+        block rows ``j >= 1``: ``D[j] kron I_n``.
+    """
+    n = dde.order
+    _, D = chebyshev_nodes(nodes, tau)
+    size = n * (nodes + 1)
+    G = np.empty((size, size))
+    G[n:, :] = np.kron(D[1:], np.eye(n))
+    G[:n, :] = 0.0
+    G[:n, :n] = dde.A
+    G[:n, -n:] += dde.B
+    return G
+
+
+# ---------------------------------------------------------------------------
+# characteristic matrix, Newton, residual
+# ---------------------------------------------------------------------------
+
+
+def _char_matrices(dde: LinearDDE, s: np.ndarray, tau: float) -> tuple[np.ndarray, np.ndarray]:
+    """``M(s)`` and ``M'(s)`` for a vector of ``s``, shape (k, n, n)."""
+    n = dde.order
+    z = np.exp(-s * tau)[:, None, None]
+    eye = np.eye(n)
+    M = s[:, None, None] * eye - dde.A - dde.B * z
+    dM = eye + tau * dde.B * z
+    return M, dM
+
+
+def backward_error(dde: LinearDDE, s, tau: float) -> np.ndarray:
+    """Normwise backward error of ``s`` as a root of ``det M(s) = 0`` [3]_ [-].
+
+    ``sigma_min(M(s)) / (|s| + ||A||_2 + ||B||_2 |exp(-s tau)|)``: the
+    smallest relative perturbation of ``(I, A, B)`` that makes ``s`` an exact
+    root; near machine precision for a converged root.
+    """
+    s = np.atleast_1d(np.asarray(s, dtype=complex))
+    M, _ = _char_matrices(dde, s, tau)
+    smin = np.linalg.svd(M, compute_uv=False)[:, -1]
+    scale = (
+        np.abs(s) + np.linalg.norm(dde.A, 2) + np.linalg.norm(dde.B, 2) * np.abs(np.exp(-s * tau))
+    )
+    return smin / np.where(scale > 0, scale, 1.0)
+
+
+def newton_refine(
+    dde: LinearDDE, s0, tau: float, *, maxiter: int = _NEWTON_MAXITER
+) -> tuple[np.ndarray, np.ndarray]:
+    """Newton's method on ``det M(s) = 0`` from each start in ``s0``.
+
+    Step ``s <- s - 1 / tr(M^{-1} M')`` (Jacobi's formula). Real starts stay
+    real (the step of a real matrix at real ``s`` is real).
+
+    Returns
+    -------
+    s : ndarray of complex
+        Refined roots [1/s].
+    converged : ndarray of bool
+        The last step was below ``8 eps |s|``.
+    """
+    s = np.atleast_1d(np.array(s0, dtype=complex))
+    real = s.imag == 0.0
+    done = np.zeros(s.shape, dtype=bool)
+    for _ in range(maxiter):
+        active = ~done
+        if not np.any(active):
+            break
+        sa = s[active]
+        M, dM = _char_matrices(dde, sa, tau)
+        try:
+            X = np.linalg.solve(M, dM)
+        except np.linalg.LinAlgError:  # exactly singular: sa is a root already
+            X = np.stack([np.linalg.lstsq(m, d, rcond=None)[0] for m, d in zip(M, dM, strict=True)])
+        tr = np.trace(X, axis1=1, axis2=2)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            step = np.where(np.abs(tr) > 0, 1.0 / tr, 0.0)
+        step = np.where(np.isfinite(step), step, 0.0)
+        step = np.where(real[active], step.real, step)
+        s[active] = sa - step
+        small = np.abs(step) <= 8 * np.finfo(float).eps * np.maximum(np.abs(sa), 1.0)
+        idx = np.flatnonzero(active)
+        done[idx[small]] = True
+    return s, done
+
+
+# ---------------------------------------------------------------------------
+# scale of the roots that matter
+# ---------------------------------------------------------------------------
+
+
+def dde_from_quasi_polynomial(qp: QuasiPolynomial) -> LinearDDE:
+    """Companion-form DDE whose ``det(sI - A - B e^{-s tau})`` is ``D(s, tau) / p_n``.
+
+    ``x`` = (y, y', ..., y^{(n-1)}) for ``P(d/dt) y + Q(d/dt) y(t - tau) = 0``.
+    Only retarded quasi-polynomials (``deg Q < deg P``).
+    """
+    if not qp.is_retarded:
+        raise ValueError("only retarded quasi-polynomials (deg Q < deg P) are supported")
+    n = qp.degree
+    if n < 1:
+        raise ValueError("P must have degree >= 1")
+    lead = qp.p[-1]
+    A = np.zeros((n, n))
+    A[:-1, 1:] = np.eye(n - 1)
+    A[-1, :] = -qp.p[:-1] / lead
+    B = np.zeros((n, n))
+    B[-1, : len(qp.q)] = -qp.q / lead
+    return LinearDDE(
+        A=A, B=B, E=np.zeros((n, 1)), description="companion form of a quasi-polynomial"
+    )
+
+
+def rhp_radius(dde: LinearDDE) -> float:
+    """Radius [1/s] of a disc holding every characteristic root with ``Re s >= 0``, any tau.
+
+    With ``|exp(-s tau)| <= 1`` for ``Re s >= 0``: for ``rank B <= 1`` the
+    roots of ``P + Q e^{-s tau}`` there satisfy ``|P(s)| <= |Q(s)|``, hence lie
+    within the Cauchy-type bound of ``|s|^n - sum (|p_k| + |q_k|) |s|^k``;
+    otherwise ``|s| <= ||A||_2 + ||B||_2`` (balanced coordinates).
+    """
+    if dde.delayed_rank() <= 1:
+        from .quasipoly import quasi_polynomial_from_dde
+
+        qp = quasi_polynomial_from_dde(dde)
+        p = np.abs(qp.p)
+        q = np.zeros_like(p)
+        q[: len(qp.q)] = np.abs(qp.q)
+        c = -(p + q)
+        c[-1] = p[-1]
+        roots = np.roots(c[::-1])
+        real = roots[np.abs(roots.imag) <= 1e-9 * np.maximum(np.abs(roots), 1.0)].real
+        return float(max(real.max(initial=0.0), 0.0)) * (1.0 + 1e-9)
+    Ab, T = scipy.linalg.matrix_balance(dde.A + dde.B, permute=False)
+    Tinv = np.diag(1.0 / np.diag(T))
+    return float(np.linalg.norm(Tinv @ dde.A @ T, 2) + np.linalg.norm(Tinv @ dde.B @ T, 2))
+
+
+def _initial_nodes(scale: float, tau: float) -> int:
+    # e^{lambda theta} on [-tau, 0] has Chebyshev bandwidth |lambda| tau / 2; about
+    # 12 more modes reach round-off (Trefethen, Approximation Theory, ch. 8).
+    return int(min(MAX_NODES, max(10, math.ceil(0.6 * scale * tau) + 12)))
+
+
+# ---------------------------------------------------------------------------
+# result
+# ---------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class CharacteristicRoots:
+    """Rightmost characteristic roots at one delay.
+
+    Attributes
+    ----------
+    tau : float
+        Delay [s].
+    roots : ndarray of complex
+        Roots with ``Im s >= 0`` (each conjugate pair once), sorted by real
+        part descending [1/s].
+    residuals : ndarray of float
+        Backward error of each root [-] (:func:`backward_error`).
+    nodes : int
+        Discretization size ``N`` used (0 at tau = 0, where the roots are
+        the eigenvalues of ``A + B``).
+    converged : bool
+        The wanted eigenvalues agreed between ``N`` and a finer discretization
+        and every Newton iteration converged.
+    newton_converged : ndarray of bool
+        Per root.
+    notes : list of str
+    """
+
+    tau: float
+    roots: np.ndarray
+    residuals: np.ndarray
+    nodes: int
+    converged: bool
+    newton_converged: np.ndarray
+    notes: list[str] = field(default_factory=list)
+
+    def __len__(self) -> int:
+        return len(self.roots)
+
+    @property
+    def spectral_abscissa(self) -> float:
+        """Largest real part of a characteristic root [1/s]."""
+        return float(self.roots[0].real) if len(self.roots) else -math.inf
+
+    @property
+    def damping_ratio(self) -> np.ndarray:
+        """``-Re s / |s|`` of each root [-] (1 for a real negative root)."""
+        mod = np.abs(self.roots)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return np.where(mod > 0, -self.roots.real / mod, np.nan)
+
+    @property
+    def frequency_hz(self) -> np.ndarray:
+        """Damped frequency ``Im s / (2 pi)`` of each root [Hz]."""
+        return self.roots.imag / (2.0 * math.pi)
+
+    @property
+    def natural_frequency_hz(self) -> np.ndarray:
+        """``|s| / (2 pi)`` of each root [Hz]."""
+        return np.abs(self.roots) / (2.0 * math.pi)
+
+    @property
+    def multiplicity(self) -> np.ndarray:
+        """Roots per entry: 2 for a complex pair, 1 for a real root."""
+        return np.where(self.roots.imag > 0, 2, 1)
+
+    @property
+    def unstable_count(self) -> int:
+        """Roots (with conjugates) among :attr:`roots` with ``Re s > 0``."""
+        return int(self.multiplicity[self.roots.real > 0].sum())
+
+    def to_dict(self) -> dict:
+        """JSON-ready dict: ``roots`` as ``{"re", "im"}``, ``spectral_abscissa`` and details."""
+        return {
+            "tau": self.tau,
+            "roots": [{"re": float(r.real), "im": float(r.imag)} for r in self.roots],
+            "spectral_abscissa": self.spectral_abscissa,
+            "residuals": self.residuals.tolist(),
+            "damping_ratio": self.damping_ratio.tolist(),
+            "frequency_hz": self.frequency_hz.tolist(),
+            "natural_frequency_hz": self.natural_frequency_hz.tolist(),
+            "nodes": self.nodes,
+            "converged": self.converged,
+            "notes": list(self.notes),
+        }
+
+
+# ---------------------------------------------------------------------------
+# driver
+# ---------------------------------------------------------------------------
+
+
+def _upper(ev: np.ndarray) -> np.ndarray:
+    """Eigenvalues with ``Im >= 0``, sorted by real part descending."""
+    ev = ev[ev.imag >= 0]
+    return ev[np.argsort(-ev.real, kind="stable")]
+
+
+def _select(ev: np.ndarray, count: int | None, re_min: float | None) -> np.ndarray:
+    up = _upper(ev)
+    keep = np.ones(up.shape, dtype=bool)
+    if re_min is not None:
+        keep &= up.real >= re_min
+    if count is not None:
+        rank = np.zeros(up.shape, dtype=bool)
+        rank[:count] = True
+        keep = (keep | rank) if re_min is not None else rank
+    return up[keep]
+
+
+def _matched(wanted: np.ndarray, other: np.ndarray, scale: float) -> bool:
+    if wanted.size == 0:
+        return True
+    if other.size == 0:
+        return False
+    d = np.abs(wanted[:, None] - other[None, :]).min(axis=1)
+    return bool(np.all(d <= _EIG_RTOL * (np.abs(wanted) + scale)))
+
+
+def _eigvals(dde: LinearDDE, tau: float, nodes: int) -> np.ndarray:
+    return scipy.linalg.eigvals(
+        collocation_matrix(dde, tau, nodes), overwrite_a=True, check_finite=False
+    )
+
+
+def characteristic_roots(
+    system: LinearDDE | QuasiPolynomial,
+    tau: float,
+    count: int | None = 6,
+    *,
+    re_min: float | None = None,
+    nodes: int | None = None,
+    max_nodes: int = MAX_NODES,
+) -> CharacteristicRoots:
+    """Rightmost characteristic roots of ``x' = A x + B x(t - tau)`` at one delay.
+
+    Parameters
+    ----------
+    system : LinearDDE or QuasiPolynomial
+        The DDE, or a retarded quasi-polynomial ``P(s) + Q(s) exp(-s tau)``
+        (eq. 15), turned into its companion-form DDE.
+    tau : float
+        Delay [s], >= 0.
+    count : int or None
+        Number of rightmost roots with ``Im s >= 0`` (each conjugate pair
+        once) to return.
+    re_min : float, optional
+        Also return every root with ``Re s >= re_min`` [1/s]. With
+        ``count=None`` only these. ``re_min`` must be > ``-inf``.
+    nodes : int, optional
+        Fixed discretization size ``N``, no automatic choice or check (for
+        convergence studies).
+    max_nodes : int
+        Largest ``N`` the automatic choice may reach.
+
+    Returns
+    -------
+    CharacteristicRoots
+
+    Notes
+    -----
+    ``N`` starts from the scale of the wanted roots (``0.6 |s| tau + 12``)
+    and is raised by half until the wanted eigenvalues of the ``N``
+    discretization match those of the next one within a relative ``1e-7``;
+    Newton then polishes the finer ones to machine precision. Roots to which
+    two eigenvalues converge are reported once.
+    """
+    dde = system if isinstance(system, LinearDDE) else dde_from_quasi_polynomial(system)
+    if not (isinstance(tau, (int, float, np.floating)) and math.isfinite(tau) and tau >= 0):
+        raise ValueError(f"tau must be a finite number >= 0 [s], got {tau!r}")
+    if count is None and re_min is None:
+        raise ValueError("give count, re_min or both")
+    if count is not None and (int(count) != count or count < 1):
+        raise ValueError(f"count must be an integer >= 1, got {count!r}")
+    if re_min is not None and not math.isfinite(re_min):
+        raise ValueError(f"re_min must be finite, got {re_min!r}")
+    tau = float(tau)
+    notes: list[str] = []
+    if not np.any(dde.B):
+        tau_eff = 0.0  # no delayed term: the delay is irrelevant
+    else:
+        tau_eff = tau
+
+    if tau_eff == 0.0:
+        ev = np.linalg.eigvals(dde.A + dde.B)
+        wanted = _select(ev, count, re_min)
+        used, converged = 0, True
+    else:
+        scale = max(
+            float(np.max(np.abs(np.linalg.eigvals(dde.A + dde.B)), initial=0.0)),
+            float(np.max(np.abs(np.linalg.eigvals(dde.A)), initial=0.0)),
+            1.0 / tau_eff,
+        )
+        if re_min is not None:
+            # roots with Re s >= re_min lie where |P| <= |Q| e^{-re_min tau}; use the
+            # RHP disc as the scale (the wanted set is checked below anyway)
+            scale = max(scale, rhp_radius(dde))
+        if nodes is not None:
+            used = int(nodes)
+            wanted = _select(_eigvals(dde, tau_eff, used), count, re_min)
+            converged = True
+            notes.append(f"fixed discretization N = {used}, not checked")
+        else:
+            used = _initial_nodes(scale, tau_eff)
+            ev = _eigvals(dde, tau_eff, used)
+            converged = False
+            while True:
+                finer = min(max_nodes, used + max(6, used // 2))
+                if finer <= used:
+                    break
+                ev_f = _eigvals(dde, tau_eff, finer)
+                w_coarse = _select(ev, count, re_min)
+                w_fine = _select(ev_f, count, re_min)
+                ok = _matched(w_fine, _upper(ev), 1.0 / tau_eff) and _matched(
+                    w_coarse, _upper(ev_f), 1.0 / tau_eff
+                )
+                used, ev = finer, ev_f
+                if ok:
+                    converged = True
+                    break
+            wanted = _select(ev, count, re_min)
+            if not converged:
+                notes.append(
+                    f"wanted eigenvalues still moving at N = {used} (max_nodes); "
+                    "roots with large |Im s| tau may be inaccurate"
+                )
+                warnings.warn(notes[-1], RuntimeWarning, stacklevel=2)
+
+    refined, ok = newton_refine(dde, wanted, tau_eff)
+    # a root polished away from its eigenvalue (to a neighbour) keeps the eigenvalue
+    moved = np.abs(refined - wanted) > 1e-3 * (np.abs(wanted) + 1.0)
+    if np.any(moved):
+        notes.append(f"{int(moved.sum())} eigenvalue(s) kept unrefined: Newton left their basin")
+        refined = np.where(moved, wanted, refined)
+        ok = ok & ~moved
+    refined = np.where(np.abs(refined.imag) <= 1e-13 * np.abs(refined), refined.real, refined)
+    refined = np.where(refined.imag < 0, refined.conj(), refined)
+    keep = _distinct(refined)
+    refined, ok = refined[keep], ok[keep]
+    order = np.argsort(-refined.real, kind="stable")
+    refined, ok = refined[order], ok[order]
+    if count is not None and re_min is None:
+        refined, ok = refined[:count], ok[:count]
+    res = backward_error(dde, refined, tau_eff) if refined.size else np.zeros(0)
+    return CharacteristicRoots(
+        tau=tau,
+        roots=refined,
+        residuals=res,
+        nodes=used,
+        converged=bool(converged and np.all(ok)),
+        newton_converged=ok,
+        notes=notes,
+    )
+
+
+def _distinct(s: np.ndarray) -> np.ndarray:
+    """Indices of the first of each group of (numerically) equal roots."""
+    keep: list[int] = []
+    for i, v in enumerate(s):
+        if not any(abs(v - s[j]) <= 1e-9 * (abs(v) + 1.0) for j in keep):
+            keep.append(i)
+    return np.array(keep, dtype=int)
+
+
+def count_unstable_roots(
+    system: LinearDDE | QuasiPolynomial, tau: float, *, max_nodes: int = MAX_NODES
+) -> int:
+    """Number of characteristic roots with ``Re s > 0`` (with conjugates), spectral method.
+
+    Every such root lies in the disc of :func:`rhp_radius`; the wanted set is
+    all roots with ``Re s >= -1e-9 scale`` and the discretization is checked on
+    it, so none is missed.
+    """
+    dde = system if isinstance(system, LinearDDE) else dde_from_quasi_polynomial(system)
+    margin = 1e-6 * max(1.0, 1.0 / tau) if tau > 0 else 1e-6
+    res = characteristic_roots(dde, tau, count=1, re_min=-margin, max_nodes=max_nodes)
+    return res.unstable_count
