@@ -1,0 +1,534 @@
+"""Stability charts: right-half-plane root count over a plane of two parameters.
+
+The count comes from the analytic crossing method of section 3.2 of the paper
+(eq. 18-30), evaluated for the whole grid at once:
+
+* ``n0``: roots of ``D(s, 0) = P + Q`` (eq. 5) with ``Re s > 0``
+  (companion eigenvalues, batched);
+* crossing frequencies: positive roots ``u = omega^2`` of
+  ``F = |P(i omega)|^2 - |Q(i omega)|^2`` (eq. 21-22), batched;
+* phase ``theta`` from ``exp(-i theta) = -P(i omega) / Q(i omega)`` (eq. 23),
+  direction ``sgn F'(omega)`` (eq. 30);
+* delays ``tau_{i,k} = (theta_i + 2 k pi) / omega_i`` (eq. 24), counted in
+  closed form: a crossing ``i`` has happened
+  ``max(0, floor((tau omega_i - theta_i) / 2 pi) + 1)`` times by ``tau``, so
+  ``count(tau) = n0 + 2 sum_i direction_i * times_i(tau)``.
+
+Parameter sets where this is delicate (a root of ``F`` nearly double, a
+root of ``D(s, 0)`` near the imaginary axis, ``Q(i omega)`` near 0, or an
+inconsistent count) are redone with the exact scalar analysis
+:func:`~delaysusp.stability.analyze_delay_stability` and, if that fails,
+with the spectral method :func:`~delaysusp.roots.count_unstable_roots`. A few
+random cells are always re-checked with the spectral method.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from .grid import Axis
+from .model import QuarterCar, quarter_car_dde
+from .quasipoly import QuasiPolynomial
+from .roots import count_unstable_roots
+from .stability import analyze_delay_stability, delay_independent_gain_intervals
+
+__all__ = [
+    "StabilityChart",
+    "SpotCheck",
+    "stability_chart",
+    "batched_crossings",
+    "BatchedCrossings",
+    "unstable_counts",
+]
+
+TWO_PI = 2.0 * math.pi
+_FIELDS = (
+    "unsprung_mass",
+    "sprung_mass",
+    "tire_stiffness",
+    "suspension_stiffness",
+    "base_damping",
+    "adjustable_damping",
+)
+
+
+def _coefficients(params: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """Monic ``P`` and matching ``Q`` of eq. (16)-(17), shape (K, 5), ascending."""
+    m1, m2 = params["unsprung_mass"], params["sprung_mass"]
+    k1, k2 = params["tire_stiffness"], params["suspension_stiffness"]
+    c2, cr = params["base_damping"], params["adjustable_damping"]
+    lead = m1 * m2
+    S = m2 * k1 + m2 * k2 + m1 * k2
+    zero = np.zeros_like(m1)
+    P = np.stack([k1 * k2, k1 * c2, S, (m1 + m2) * c2, lead], axis=1) / lead[:, None]  # eq. (16)
+    Q = np.stack([zero, k1 * cr, zero, (m1 + m2) * cr, zero], axis=1) / lead[:, None]  # eq. (17)
+    return P, Q
+
+
+def _polymul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise product of ascending polynomials, shapes (K, n) x (K, m)."""
+    out = np.zeros((a.shape[0], a.shape[1] + b.shape[1] - 1))
+    for i in range(a.shape[1]):
+        out[:, i : i + b.shape[1]] += a[:, i : i + 1] * b
+    return out
+
+
+def _polyval(c: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """Row-wise Horner: ``c`` (K, n) ascending, ``x`` (K, ...) broadcastable."""
+    out = np.zeros(np.broadcast_shapes(c.shape[:1] + (1,) * (x.ndim - 1), x.shape), x.dtype)
+    shape = (c.shape[0],) + (1,) * (x.ndim - 1)
+    for k in range(c.shape[1] - 1, -1, -1):
+        out = out * x + c[:, k].reshape(shape)
+    return out
+
+
+def _companion_roots(c: np.ndarray) -> np.ndarray:
+    """Roots of monic-normalised ascending polynomials ``c`` (K, n + 1), batched."""
+    c = c / c[:, -1:]
+    n = c.shape[1] - 1
+    C = np.zeros((c.shape[0], n, n))
+    C[:, 1:, :-1] = np.eye(n - 1)
+    C[:, :, -1] = -c[:, :-1]
+    return np.linalg.eigvals(C)
+
+
+@dataclass(frozen=True)
+class BatchedCrossings:
+    """Crossing data of K quasi-polynomials (padded with NaN, ``omega`` descending).
+
+    Attributes
+    ----------
+    n0 : ndarray of int, shape (K,)
+        Roots of ``D(s, 0)`` with ``Re s > 0``.
+    omega, theta : ndarray, shape (K, r)
+        Crossing frequencies [rad/s] and phases [rad] (eq. 21, 23).
+    direction : ndarray of int, shape (K, r)
+        ``sgn F'(omega)`` (eq. 30); 0 in padding.
+    delicate : ndarray of bool, shape (K,)
+        The batched numbers are not to be trusted: redo exactly.
+    """
+
+    n0: np.ndarray
+    omega: np.ndarray
+    theta: np.ndarray
+    direction: np.ndarray
+    delicate: np.ndarray
+
+    @property
+    def delay_independent(self) -> np.ndarray:
+        """Stable for every delay: ``n0 = 0`` and no crossing (conditions a, b)."""
+        return (self.n0 == 0) & ~np.any(self.direction != 0, axis=1) & ~self.delicate
+
+
+def batched_crossings(P: np.ndarray, Q: np.ndarray) -> BatchedCrossings:
+    """Crossing analysis of eq. (18)-(30) for many ``P + Q e^{-s tau}`` at once.
+
+    Parameters
+    ----------
+    P, Q : ndarray, shape (K, n + 1)
+        Ascending coefficients, ``P`` of degree ``n`` in every row, ``deg Q < n``.
+
+    Returns
+    -------
+    BatchedCrossings
+    """
+    P = np.asarray(P, dtype=float)
+    Q = np.asarray(Q, dtype=float)
+    K = P.shape[0]
+    # tau = 0: eq. (5)
+    r0 = _companion_roots(P + Q)
+    mod0 = np.maximum(np.abs(r0), 1.0)
+    n0 = np.sum(r0.real > 0, axis=1)
+    delicate = np.any(np.abs(r0.real) <= 1e-9 * mod0, axis=1)
+    # F(u) = |P(i w)|^2 - |Q(i w)|^2 in u = w^2 (eq. 21): even part Re, odd part Im / w
+    sign_e = (-1.0) ** np.arange((P.shape[1] + 1) // 2)
+    sign_o = (-1.0) ** np.arange(P.shape[1] // 2)
+
+    def parts(c):
+        return c[:, 0::2] * sign_e[: c[:, 0::2].shape[1]], c[:, 1::2] * sign_o[
+            : c[:, 1::2].shape[1]
+        ]
+
+    pe, po = parts(P)
+    qe, qo = parts(Q)
+    u_shift = lambda a: np.concatenate([np.zeros((K, 1)), a], axis=1)  # noqa: E731 - u * a(u)
+    F = _padd(_polymul(pe, pe), u_shift(_polymul(po, po)))
+    F = _psub(F, _padd(_polymul(qe, qe), u_shift(_polymul(qo, qo))))
+    F = _trim_lead(F)
+    dF = F[:, 1:] * np.arange(1, F.shape[1])
+    u = _companion_roots(F)
+    absu = np.maximum(np.abs(u), 1e-300)
+    im_rel = np.abs(u.imag) / absu
+    real_pos = (im_rel <= 1e-7) & (u.real > 0)
+    # two nearby real roots may come back as a complex pair: redo those exactly
+    delicate |= np.any((im_rel > 1e-7) & (im_rel < 1e-3) & (u.real > 0), axis=1)
+    uu = np.where(real_pos, u.real, np.nan)
+    for _ in range(3):  # Newton polish on F (real)
+        f = _polyval(F, uu)
+        d = _polyval(dF, uu)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            uu = np.where(np.isfinite(uu) & (d != 0), uu - f / d, uu)
+    d = _polyval(dF, uu)
+    fscale = _polyval(np.abs(dF), np.abs(uu))
+    delicate |= np.any(np.isfinite(uu) & (np.abs(d) <= 1e-9 * fscale), axis=1)  # repeated
+    omega = np.sqrt(uu)
+    s = 1j * omega
+    Pv = _polyval(P, s)
+    Qv = _polyval(Q, s)
+    qscale = _polyval(np.abs(Q), np.abs(omega))
+    small_q = np.isfinite(omega) & (np.abs(Qv) <= 1e-12 * np.maximum(qscale, 1e-300))
+    delicate |= np.any(small_q, axis=1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        z = -Pv / Qv  # exp(-i theta), eq. (18)/(23)
+    theta = np.mod(-np.angle(z), TWO_PI)
+    theta = np.where(theta >= TWO_PI, 0.0, theta)
+    direction = np.where(np.isfinite(omega), np.sign(d), 0).astype(int)  # eq. (30)
+    theta = np.where(np.isfinite(omega), theta, np.nan)
+    order = np.argsort(-np.nan_to_num(omega, nan=-1.0), axis=1)
+    take = lambda a: np.take_along_axis(a, order, axis=1)  # noqa: E731
+    return BatchedCrossings(
+        n0=n0.astype(int),
+        omega=take(omega),
+        theta=take(theta),
+        direction=take(direction),
+        delicate=delicate,
+    )
+
+
+def _padd(a, b):
+    n = max(a.shape[1], b.shape[1])
+    out = np.zeros((a.shape[0], n))
+    out[:, : a.shape[1]] += a
+    out[:, : b.shape[1]] += b
+    return out
+
+
+def _psub(a, b):
+    return _padd(a, -b)
+
+
+def _trim_lead(F):
+    """Drop leading columns that vanish in every row (e.g. Q cancels nothing there)."""
+    while F.shape[1] > 2 and np.all(F[:, -1] == 0):
+        F = F[:, :-1]
+    return F
+
+
+def unstable_counts(cross: BatchedCrossings, tau: np.ndarray) -> np.ndarray:
+    """Right-half-plane roots just after delay ``tau`` [s], from eq. (24), closed form.
+
+    Parameters
+    ----------
+    cross : BatchedCrossings
+        K quasi-polynomials.
+    tau : ndarray, shape (K, T) or (T,)
+        Delays [s] for each quasi-polynomial.
+
+    Returns
+    -------
+    ndarray of int, shape (K, T)
+    """
+    tau = np.broadcast_to(np.asarray(tau, dtype=float), (cross.n0.shape[0], np.shape(tau)[-1]))
+    count = np.repeat(cross.n0[:, None], tau.shape[1], axis=1).astype(np.int64)
+    for i in range(cross.omega.shape[1]):
+        w = cross.omega[:, i : i + 1]
+        th = cross.theta[:, i : i + 1]
+        dirn = cross.direction[:, i : i + 1]
+        with np.errstate(invalid="ignore"):
+            times = np.floor((tau * w - th) / TWO_PI) + 1.0
+        times = np.where(np.isfinite(times) & (times > 0), times, 0.0)
+        count += (2 * dirn * times).astype(np.int64)
+    return count
+
+
+@dataclass(frozen=True)
+class SpotCheck:
+    """One cell re-computed with the spectral method."""
+
+    x: float
+    y: float
+    analytic: int
+    spectral: int
+
+    @property
+    def agree(self) -> bool:
+        return self.analytic == self.spectral
+
+    def to_dict(self) -> dict:
+        return {
+            "x": self.x,
+            "y": self.y,
+            "analytic": self.analytic,
+            "spectral": self.spectral,
+            "agree": self.agree,
+        }
+
+
+@dataclass
+class StabilityChart:
+    """Right-half-plane root count on a grid of two parameters.
+
+    Attributes
+    ----------
+    x, y : Axis
+        The two axes (``y`` is typically ``tau``).
+    unstable_roots : ndarray of int, shape (y.count, x.count)
+        Characteristic roots with ``Re s > 0`` in each cell (rows: ``y``).
+    car : QuarterCar
+        Parameters not on an axis.
+    tau : float or None
+        The fixed delay [s] when neither axis is ``tau``.
+    crossing_omega, crossing_theta, crossing_direction : ndarray or None
+        When one axis is ``tau``: crossings (eq. 21-30) for each value of the
+        other axis, shape (n_other, r), for drawing the curves
+        ``tau_{i,k} = (theta_i + 2 k pi) / omega_i``.
+    delay_independent : ndarray of bool or None
+        When one axis is ``tau``: values of the other axis stable for every delay.
+    delay_independent_cr : list of (float, float|None)
+        When the other axis is ``c_r``: the exact c_r intervals stable for every
+        delay (eq. 8-14), ``None`` for an open upper end.
+    fallback_cells : int
+        Cells computed by the exact scalar analysis or the spectral method.
+    spot_checks : list of SpotCheck
+    """
+
+    x: Axis
+    y: Axis
+    unstable_roots: np.ndarray
+    car: QuarterCar
+    tau: float | None = None
+    crossing_omega: np.ndarray | None = None
+    crossing_theta: np.ndarray | None = None
+    crossing_direction: np.ndarray | None = None
+    delay_independent: np.ndarray | None = None
+    delay_independent_cr: list[tuple[float, float | None]] = field(default_factory=list)
+    fallback_cells: int = 0
+    spot_checks: list[SpotCheck] = field(default_factory=list)
+    seconds: float = 0.0
+
+    @property
+    def stable(self) -> np.ndarray:
+        """Cells with no root in the closed right half plane ... strictly: count 0."""
+        return self.unstable_roots == 0
+
+    @property
+    def delay_axis(self) -> Axis | None:
+        if self.y.is_delay:
+            return self.y
+        if self.x.is_delay:
+            return self.x
+        return None
+
+    @property
+    def other_axis(self) -> Axis | None:
+        if self.y.is_delay:
+            return self.x
+        if self.x.is_delay:
+            return self.y
+        return None
+
+    @property
+    def spot_check_mismatches(self) -> list[SpotCheck]:
+        return [c for c in self.spot_checks if not c.agree]
+
+    def rows(self):
+        """``(x, y, unstable_roots)`` for every cell, x outer, y inner."""
+        xs, ys = self.x.values, self.y.values
+        for i, xv in enumerate(xs):
+            for j, yv in enumerate(ys):
+                yield float(xv), float(yv), int(self.unstable_roots[j, i])
+
+    def to_csv(self) -> str:
+        """CSV text, columns named after the axes, then ``unstable_roots``."""
+        lines = [f"{self.x.name},{self.y.name},unstable_roots"]
+        xs = np.repeat(self.x.values, self.y.count)
+        ys = np.tile(self.y.values, self.x.count)
+        counts = self.unstable_roots.T.reshape(-1)
+        lines.extend(f"{a:.12g},{b:.12g},{c:d}" for a, b, c in zip(xs, ys, counts, strict=True))
+        return "\n".join(lines) + "\n"
+
+    def to_dict(self) -> dict:
+        """Summary (the grid itself goes to CSV)."""
+        counts, freq = np.unique(self.unstable_roots, return_counts=True)
+        return {
+            "x": self.x.to_dict(),
+            "y": self.y.to_dict(),
+            "tau": self.tau,
+            "model": self.car.to_dict(),
+            "cells": int(self.unstable_roots.size),
+            "stable_cells": int(np.sum(self.unstable_roots == 0)),
+            "unstable_roots_histogram": {
+                str(int(c)): int(f) for c, f in zip(counts, freq, strict=True)
+            },
+            "delay_independent_cr": [list(iv) for iv in self.delay_independent_cr],
+            "fallback_cells": self.fallback_cells,
+            "spot_checks": [c.to_dict() for c in self.spot_checks],
+            "seconds": self.seconds,
+        }
+
+
+def _param_arrays(car: QuarterCar, axes: list[tuple[Axis, np.ndarray]], K: int) -> dict:
+    params = {name: np.full(K, getattr(car, name), dtype=float) for name in _FIELDS}
+    for axis, vals in axes:
+        params[axis.parameter] = np.asarray(vals, dtype=float)
+    return params
+
+
+def _car_at(car: QuarterCar, params: dict, k: int) -> QuarterCar:
+    return replace(car, **{name: float(params[name][k]) for name in _FIELDS})
+
+
+def _exact_counts(car_k: QuarterCar, taus: np.ndarray) -> np.ndarray:
+    """Exact scalar analysis (stability.py), spectral method if it refuses."""
+    dde = quarter_car_dde(car_k)
+    tau_max = float(max(np.max(taus), 1e-9))
+    try:
+        from .quasipoly import quasi_polynomial_from_dde
+
+        analysis = analyze_delay_stability(quasi_polynomial_from_dde(dde), tau_max)
+        return np.array([analysis.unstable_roots_at(float(t)) for t in taus])
+    except (RuntimeError, ValueError):
+        return np.array([count_unstable_roots(dde, float(t)) for t in taus])
+
+
+def stability_chart(
+    x: Axis,
+    y: Axis,
+    car: QuarterCar,
+    *,
+    tau: float | None = None,
+    spot_checks: int = 8,
+    seed: int = 0,
+    chunk: int = 4096,
+    progress: Callable | None = None,
+) -> StabilityChart:
+    """Right-half-plane root count over the ``x``-``y`` grid.
+
+    Parameters
+    ----------
+    x, y : Axis
+        Axes (:func:`~delaysusp.grid.parse_axis`); at most one is ``tau``.
+    car : QuarterCar
+        Values of the parameters not on an axis [SI].
+    tau : float, optional
+        Fixed delay [s], required when neither axis is ``tau``.
+    spot_checks : int
+        Random cells re-computed with the spectral method (seeded by ``seed``).
+    chunk : int
+        Parameter sets per batch.
+    progress : callable, optional
+        ``progress(iterable, total=..., desc=...)`` wrapper (e.g.
+        :func:`delaysusp.progress.progress`).
+
+    Returns
+    -------
+    StabilityChart
+    """
+    import time
+
+    t0 = time.perf_counter()
+    if x.parameter == y.parameter:
+        raise ValueError(f"both axes are {x.parameter}; choose two different parameters")
+    if x.is_delay or y.is_delay:
+        if tau is not None:
+            raise ValueError("tau is an axis; do not also give a fixed tau")
+        d_axis, o_axis = (y, x) if y.is_delay else (x, y)
+        other_vals = o_axis.values
+        K = other_vals.size
+        params = _param_arrays(car, [(o_axis, other_vals)], K)
+        tau_grid = d_axis.values[None, :]
+    else:
+        if tau is None or not math.isfinite(tau) or tau < 0:
+            raise ValueError("neither axis is tau: give a fixed tau >= 0 [s]")
+        d_axis, o_axis = None, None
+        xv, yv = np.meshgrid(x.values, y.values, indexing="ij")  # K = (x, y) pairs
+        K = xv.size
+        params = _param_arrays(car, [(x, xv.reshape(-1)), (y, yv.reshape(-1))], K)
+        tau_grid = np.full((1, 1), float(tau))
+
+    P, Q = _coefficients(params)
+    counts = np.zeros((K, tau_grid.shape[1]), dtype=np.int64)
+    r = P.shape[1] - 1
+    omega = np.full((K, r), np.nan)
+    theta = np.full((K, r), np.nan)
+    direction = np.zeros((K, r), dtype=int)
+    delicate = np.zeros(K, dtype=bool)
+    n0 = np.zeros(K, dtype=int)
+    starts = range(0, K, chunk)
+    if progress is not None:
+        starts = progress(starts, total=len(starts), desc="stability chart")
+    for a in starts:
+        b = min(K, a + chunk)
+        cr = batched_crossings(P[a:b], Q[a:b])
+        counts[a:b] = unstable_counts(cr, tau_grid)
+        omega[a:b, : cr.omega.shape[1]] = cr.omega
+        theta[a:b, : cr.theta.shape[1]] = cr.theta
+        direction[a:b, : cr.direction.shape[1]] = cr.direction
+        n0[a:b] = cr.n0
+        delicate[a:b] |= cr.delicate
+    delicate |= np.any(counts < 0, axis=1)
+    fallback = 0
+    for k in np.flatnonzero(delicate):
+        car_k = _car_at(car, params, k)
+        counts[k] = _exact_counts(car_k, tau_grid[0])
+        fallback += counts.shape[1]
+        if d_axis is not None:
+            an = analyze_delay_stability(_qp_of(car_k), float(max(d_axis.start, d_axis.stop, 1e-9)))
+            omega[k], theta[k], direction[k] = np.nan, np.nan, 0
+            for i, c in enumerate(an.crossings[:r]):
+                if not c.q_vanishes:
+                    omega[k, i], theta[k, i], direction[k, i] = c.omega, c.theta, c.direction
+
+    if d_axis is not None:
+        grid = counts  # (n_other, n_tau)
+        grid = grid.T if y.is_delay else grid  # rows must be y
+        delay_indep = (n0 == 0) & ~np.any(direction != 0, axis=1)
+    else:
+        grid = counts[:, 0].reshape(x.count, y.count).T
+        delay_indep = None
+    result = StabilityChart(
+        x=x,
+        y=y,
+        unstable_roots=grid.astype(int),
+        car=car,
+        tau=None if d_axis is not None else float(tau),
+        crossing_omega=omega if d_axis is not None else None,
+        crossing_theta=theta if d_axis is not None else None,
+        crossing_direction=direction if d_axis is not None else None,
+        delay_independent=delay_indep,
+        fallback_cells=fallback,
+    )
+    if o_axis is not None and o_axis.parameter == "adjustable_damping":
+        unit = _qp_of(car.with_adjustable_damping(1.0))
+        result.delay_independent_cr = [
+            iv.to_list() for iv in delay_independent_gain_intervals(unit.p, unit.q)
+        ]
+    result.spot_checks = _spot_check(result, car, spot_checks, seed)
+    result.seconds = time.perf_counter() - t0
+    return result
+
+
+def _qp_of(car: QuarterCar) -> QuasiPolynomial:
+    from .quasipoly import quasi_polynomial_from_dde
+
+    return quasi_polynomial_from_dde(quarter_car_dde(car))
+
+
+def _spot_check(chart: StabilityChart, car: QuarterCar, n: int, seed: int) -> list[SpotCheck]:
+    if n <= 0:
+        return []
+    rng = np.random.default_rng(seed)
+    xs, ys = chart.x.values, chart.y.values
+    out = []
+    for _ in range(n):
+        i, j = int(rng.integers(xs.size)), int(rng.integers(ys.size))
+        values = {chart.x.parameter: float(xs[i]), chart.y.parameter: float(ys[j])}
+        t = values.pop("tau", chart.tau)
+        car_c = replace(car, **values)
+        spectral = count_unstable_roots(quarter_car_dde(car_c), float(t))
+        out.append(SpotCheck(float(xs[i]), float(ys[j]), int(chart.unstable_roots[j, i]), spectral))
+    return out
