@@ -1,0 +1,109 @@
+"""``delaysusp chart``: stability chart over two parameters (e.g. c_r and tau)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from ..chart import stability_chart
+from ..fileio import atomic_write_text
+from ..grid import parse_axis
+from ..progress import progress
+from .common import (
+    CliError,
+    add_model_options,
+    add_output_options,
+    model_from_args,
+    number,
+    print_json,
+)
+
+NAME = "chart"
+HELP = "number of right-half-plane roots over a grid of two parameters (NAME:START:STOP:COUNT)"
+
+
+def configure(parser: argparse.ArgumentParser) -> None:
+    add_model_options(parser)
+    parser.add_argument(
+        "--x", required=True, metavar="NAME:START:STOP:COUNT", help="x axis, e.g. cr:500:3000:251"
+    )
+    parser.add_argument(
+        "--y", required=True, metavar="NAME:START:STOP:COUNT", help="y axis, e.g. tau:0:0.3:301"
+    )
+    parser.add_argument(
+        "--tau",
+        type=number(minimum=0, unit="s"),
+        default=None,
+        help="fixed delay [s] when neither axis is tau",
+    )
+    parser.add_argument("--out", metavar="FIG.png", help="write the chart figure")
+    parser.add_argument("--csv", metavar="FILE.csv", help="write the grid: x, y, unstable_roots")
+    parser.add_argument(
+        "--spot-checks",
+        type=number(minimum=0, integer=True),
+        default=8,
+        help="random cells re-checked with the spectral method (default: %(default)d)",
+    )
+    add_output_options(parser, progress=True)
+
+
+def run(args: argparse.Namespace) -> int:
+    car = model_from_args(args)
+    try:
+        x = parse_axis(args.x)
+        y = parse_axis(args.y)
+    except ValueError as exc:
+        raise CliError(str(exc)) from None
+    try:
+        chart = stability_chart(
+            x,
+            y,
+            car,
+            tau=args.tau,
+            spot_checks=int(args.spot_checks),
+            progress=lambda it, **kw: progress(it, quiet=args.quiet, **kw),
+        )
+    except ValueError as exc:
+        raise CliError(str(exc)) from None
+    if args.csv:
+        try:
+            atomic_write_text(args.csv, chart.to_csv())
+        except OSError as exc:
+            raise CliError(f"cannot write {args.csv}: {exc}") from None
+    if args.out:
+        import matplotlib.pyplot as plt
+
+        from ..plotting.chart import plot_stability_chart
+
+        fig, _ = plot_stability_chart(chart)
+        try:
+            fig.savefig(args.out, dpi=130, bbox_inches="tight")
+        except (OSError, ValueError) as exc:
+            raise CliError(f"cannot write {args.out}: {exc}") from None
+        finally:
+            plt.close(fig)
+    for c in chart.spot_check_mismatches:
+        print(
+            f"delaysusp chart: warning: spot check at ({c.x:g}, {c.y:g}): analytic "
+            f"{c.analytic}, spectral {c.spectral} roots with Re s > 0",
+            file=sys.stderr,
+        )
+    if args.json:
+        print_json(chart.to_dict())
+    else:
+        d = chart.to_dict()
+        print(f"stability chart {x} x {y}: {d['cells']} cells, {d['stable_cells']} stable")
+        print(f"  histogram of roots with Re s > 0: {d['unstable_roots_histogram']}")
+        if chart.delay_independent_cr:
+            ivs = ", ".join(
+                f"[{lo:g}, {'inf' if hi is None else f'{hi:g}'}]"
+                for lo, hi in chart.delay_independent_cr
+            )
+            print(f"  c_r stable for every delay: {ivs} N*s/m")
+        ok = sum(c.agree for c in chart.spot_checks)
+        print(f"  spectral spot checks: {ok}/{len(chart.spot_checks)} agree")
+        print(f"  exact fallback cells: {chart.fallback_cells}; {chart.seconds:.2f} s")
+        for path in (args.csv, args.out):
+            if path:
+                print(f"  wrote {path}")
+    return 0

@@ -1,0 +1,164 @@
+"""``delaysusp roots``: rightmost characteristic roots at one delay, or their locus in tau."""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+from ..fileio import atomic_write_text
+from ..grid import parse_axis
+from ..model import quarter_car_dde
+from ..progress import progress
+from ..roots import CharacteristicRoots, characteristic_roots
+from .common import (
+    CliError,
+    add_model_options,
+    add_output_options,
+    model_from_args,
+    number,
+    print_json,
+)
+
+NAME = "roots"
+HELP = "rightmost characteristic roots (spectral collocation + Newton) at a delay, or over tau"
+
+
+def configure(parser: argparse.ArgumentParser) -> None:
+    add_model_options(parser)
+    parser.add_argument(
+        "--tau",
+        type=number(minimum=0, unit="s"),
+        default=0.0,
+        help="delay [s] (default: %(default)g)",
+    )
+    parser.add_argument(
+        "--count",
+        type=number(minimum=1, integer=True),
+        default=6,
+        help="number of rightmost roots, each conjugate pair once (default: %(default)d)",
+    )
+    parser.add_argument(
+        "--locus",
+        metavar="tau:START:STOP:COUNT",
+        help="track the roots over this delay axis instead of one --tau",
+    )
+    parser.add_argument("--out", metavar="FIG.png", help="figure: roots, or abscissa vs tau")
+    parser.add_argument("--csv", metavar="FILE.csv", help="locus: tau, spectral abscissa, roots")
+    add_output_options(parser, progress=True)
+
+
+def format_table(result: CharacteristicRoots, cr: float) -> str:
+    """Readable table of roots, damping ratio and frequency."""
+    lines = [
+        f"Characteristic roots of the quarter car, c_r = {cr:g} N*s/m, tau = {result.tau:g} s"
+        f" (Chebyshev nodes N = {result.nodes})",
+        "",
+        "     Re s [1/s]      Im s [rad/s]   damping [-]   f [Hz]     residual",
+    ]
+    for r, z, f, e in zip(
+        result.roots, result.damping_ratio, result.frequency_hz, result.residuals, strict=True
+    ):
+        tag = "  UNSTABLE" if r.real > 0 else ""
+        lines.append(
+            f"  {r.real:+14.8f}  {'+-' if r.imag > 0 else '  '}{r.imag:13.8f}"
+            f"  {z:11.5f}  {f:9.4f}  {e:10.2e}{tag}"
+        )
+    lines.append("")
+    lines.append(f"  spectral abscissa: {result.spectral_abscissa:+.8f} 1/s")
+    verdict = "unstable" if result.spectral_abscissa > 0 else "asymptotically stable"
+    if result.spectral_abscissa == 0:
+        verdict = "marginal"
+    lines.append(f"  {verdict}")
+    for note in result.notes:
+        lines.append(f"  note: {note}")
+    return "\n".join(lines)
+
+
+def _run_locus(args, car) -> int:
+    from ..stability import quarter_car_stability
+
+    try:
+        axis = parse_axis(args.locus)
+    except ValueError as exc:
+        raise CliError(f"--locus: {exc}") from None
+    if not axis.is_delay:
+        raise CliError(f"--locus must be a tau axis, got {axis.name!r}")
+    from ..locus import root_locus
+
+    locus = root_locus(
+        quarter_car_dde(car),
+        axis.values,
+        int(args.count),
+        progress=lambda it, **kw: progress(it, quiet=args.quiet, **kw),
+    )
+    tmax = max(axis.start, axis.stop)
+    analysis = quarter_car_stability(car, tmax) if tmax > 0 else None
+    if args.csv:
+        head = ["tau_s", "spectral_abscissa_1_s"]
+        for j in range(locus.roots.shape[1]):
+            head += [f"root{j}_re_1_s", f"root{j}_im_rad_s"]
+        rows = [",".join(head)]
+        for t, a, row in zip(locus.taus, locus.spectral_abscissa, locus.roots, strict=True):
+            vals = [f"{t:.12g}", f"{a:.12g}"]
+            for r in row:
+                vals += [f"{r.real:.12g}", f"{r.imag:.12g}"]
+            rows.append(",".join(vals))
+        atomic_write_text(args.csv, "\n".join(rows) + "\n")
+    if args.out:
+        from ..plotting.roots import plot_spectral_abscissa
+
+        fig, _ = plot_spectral_abscissa(locus, analysis)
+        _save(fig, args.out)
+    out = {
+        "model": car.to_dict(),
+        "locus": locus.to_dict(),
+        "sign_changes": locus.sign_changes().tolist(),
+        "analytic_switches": [s.to_dict() for s in analysis.switches] if analysis else [],
+    }
+    if args.json:
+        print_json(out)
+    else:
+        print(f"Root locus over {axis}: spectral abscissa changes sign near")
+        for t in locus.sign_changes():
+            print(f"  tau = {t:.6f} s")
+        if analysis:
+            print("analytic crossing delays (eq. 24):")
+            for s in analysis.switches:
+                print(
+                    f"  tau = {s.tau:.6f} s  omega = {s.omega:.4f} rad/s  dir {s.direction:+d}"
+                )
+        worst = float(max(locus.max_residual.max(), 0.0))
+        print(f"largest residual: {worst:.2e}")
+    return 0
+
+
+def _save(fig, path: str) -> None:
+    import matplotlib.pyplot as plt
+
+    try:
+        fig.savefig(path, dpi=120, bbox_inches="tight")
+    except (OSError, ValueError) as exc:
+        raise CliError(f"cannot write {path}: {exc}") from None
+    finally:
+        plt.close(fig)
+
+
+def run(args: argparse.Namespace) -> int:
+    car = model_from_args(args)
+    if args.locus:
+        return _run_locus(args, car)
+    if args.csv:
+        raise CliError("--csv needs --locus")
+    result = characteristic_roots(quarter_car_dde(car), float(args.tau), int(args.count))
+    if args.out:
+        from ..plotting.roots import plot_roots
+
+        fig, _ = plot_roots(result)
+        _save(fig, args.out)
+    if args.json:
+        print_json({"model": car.to_dict(), **result.to_dict()})
+    else:
+        print(format_table(result, car.adjustable_damping))
+    if not math.isfinite(result.spectral_abscissa):
+        return 1
+    return 0

@@ -1,0 +1,1 @@
+"""Figures (matplotlib, Agg backend). The computing core never imports this package."""
