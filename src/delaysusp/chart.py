@@ -175,6 +175,7 @@ def batched_crossings(P: np.ndarray, Q: np.ndarray) -> BatchedCrossings:
     d = _polyval(dF, uu)
     fscale = _polyval(np.abs(dF), np.abs(uu))
     delicate |= np.any(np.isfinite(uu) & (np.abs(d) <= 1e-9 * fscale), axis=1)  # repeated
+    uu = np.where(uu > 0, uu, np.nan)  # a polished root that left u > 0 is no crossing
     omega = np.sqrt(uu)
     s = 1j * omega
     Pv = _polyval(P, s)
