@@ -63,7 +63,7 @@ __all__ = [
 
 #: Largest discretization size tried before giving up (matrix of size n (N + 1)).
 MAX_NODES = 320
-_EIG_RTOL = 1e-7  # agreement of wanted eigenvalues between two discretizations
+_EIG_RTOL = 1e-5  # agreement of wanted eigenvalues between two discretizations
 _NEWTON_MAXITER = 30
 
 
@@ -425,7 +425,7 @@ def characteristic_roots(
     -----
     ``N`` starts from the scale of the wanted roots (``0.6 |s| tau + 12``)
     and is raised by half until the wanted eigenvalues of the ``N``
-    discretization match those of the next one within a relative ``1e-7``;
+    discretization match those of the next one within a relative ``1e-5``;
     Newton then polishes the finer ones to machine precision. Roots to which
     two eigenvalues converge are reported once.
     """
