@@ -128,18 +128,20 @@ def even_part_in_u(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return even * (-1.0) ** np.arange(len(even))
 
 
-def _characteristic_coefficients(matrix_at, order: int, radius: float) -> np.ndarray:
-    """Coefficients of the degree-``order`` polynomial ``s -> det(matrix_at(s))``.
+def _interpolate(value_at, order: int, radius: float) -> np.ndarray:
+    """Coefficients of the degree-``order`` polynomial ``s -> value_at(s)``.
 
     Interpolation at ``order + 1`` points on a circle of ``radius`` (a
     discrete Fourier transform), which keeps coefficients of very different
-    magnitudes accurate when ``radius`` is the polynomial's root scale.
+    magnitudes accurate when ``radius`` is the polynomial's root scale. The
+    circle is rotated off the real axis, where real eigenvalues of ``A`` may lie.
     """
     npts = order + 1
-    nodes = radius * np.exp(2j * np.pi * np.arange(npts) / npts)
-    values = np.array([np.linalg.det(matrix_at(s)) for s in nodes])
-    coeffs = np.fft.fft(values) / npts  # c_k radius**k
-    return (coeffs / radius ** np.arange(npts)).real
+    base = radius * np.exp(0.3j)  # rotation: no node on the real axis
+    nodes = base * np.exp(2j * np.pi * np.arange(npts) / npts)
+    values = np.array([value_at(s) for s in nodes])
+    coeffs = np.fft.fft(values) / npts  # c_k base**k
+    return (coeffs / base ** np.arange(npts)).real
 
 
 def quasi_polynomial_from_dde(dde: LinearDDE) -> QuasiPolynomial:
@@ -147,7 +149,8 @@ def quasi_polynomial_from_dde(dde: LinearDDE) -> QuasiPolynomial:
 
     For a delayed matrix of rank one the determinant is affine in
     ``z = exp(-s tau)`` (matrix determinant lemma), so ``P(s) = det(sI - A)``
-    and ``Q(s) = det(sI - A - B) - det(sI - A)``. ``P`` is monic.
+    and ``Q(s) = det(sI - A - B) - det(sI - A) = -det(sI - A) v^T (sI - A)^-1 u``
+    for ``B = u v^T``. Both are interpolated at points on a circle. ``P`` is monic.
 
     Raises
     ------
@@ -166,7 +169,7 @@ def quasi_polynomial_from_dde(dde: LinearDDE) -> QuasiPolynomial:
     eig = np.abs(np.linalg.eigvals(dde.A))
     eig = eig[eig > 0]
     radius = float(np.exp(np.mean(np.log(eig)))) if eig.size else 1.0
-    p = _characteristic_coefficients(lambda s: s * identity - dde.A, n, radius)
+    p = _interpolate(lambda s: np.linalg.det(s * identity - dde.A), n, radius)
     p[-1] = 1.0  # det(sI - A) is monic; drop the round-off in the leading coefficient
     powers = radius ** np.arange(n + 1)
     # Coefficients that vanish exactly (e.g. odd powers when there is no damping) come
@@ -174,10 +177,20 @@ def quasi_polynomial_from_dde(dde: LinearDDE) -> QuasiPolynomial:
     p[np.abs(p) * powers < 1e-13 * np.max(np.abs(p) * powers)] = 0.0
     if rank == 0:
         return QuasiPolynomial(p, np.zeros(1))
-    full = _characteristic_coefficients(lambda s: s * identity - dde.A - dde.B, n, radius)
-    q = full - p
-    q[-1] = 0.0  # the s**n terms cancel exactly
-    q[np.abs(q) * powers < 1e-13 * np.max(np.abs(p) * powers)] = 0.0
+    # B = u v^T; det(M - u v^T) = det(M) (1 - v^T M^-1 u) with M = sI - A, so
+    # Q(s) = -det(M) v^T M^-1 u: evaluated directly, without the cancellation of
+    # det(M - B) - det(M), so a tiny delayed gain keeps its relative accuracy.
+    left, sigma, right = np.linalg.svd(dde.B)
+    u, v = left[:, 0] * sigma[0], right[0]
+
+    def q_at(s: complex) -> complex:
+        m = s * identity - dde.A
+        return -np.linalg.det(m) * (v @ np.linalg.solve(m, u))
+
+    q = _interpolate(q_at, n, radius)
+    q[-1] = 0.0  # deg Q < n for a retarded system
+    powers = radius ** np.arange(n + 1)
+    q[np.abs(q) * powers < 1e-13 * np.max(np.abs(q) * powers)] = 0.0
     return QuasiPolynomial(p, q)
 
 
