@@ -44,7 +44,7 @@ def test_chart_columns_match_scalar_analysis():
 def test_delay_independent_region_matches_exact_bound():
     x, y = parse_axis("cr:0:2000:81"), parse_axis("tau:0:0.3:31")
     chart = stability_chart(x, y, PAPER_TABLE2, spot_checks=0)
-    (lo, hi), *_ = chart.delay_independent_cr
+    (lo, hi), *_ = (iv.to_list() for iv in chart.delay_independent_cr)
     assert lo == 0.0 and hi is not None
     inside = x.values < hi - 1e-6
     assert np.array_equal(chart.delay_independent[inside], np.ones(inside.sum(), bool))

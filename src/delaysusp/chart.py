@@ -34,7 +34,7 @@ from .grid import Axis
 from .model import QuarterCar, quarter_car_dde
 from .quasipoly import QuasiPolynomial
 from .roots import count_unstable_roots
-from .stability import analyze_delay_stability, delay_independent_gain_intervals
+from .stability import GainInterval, analyze_delay_stability, delay_independent_gain_intervals
 
 __all__ = [
     "StabilityChart",
@@ -289,7 +289,7 @@ class StabilityChart:
         ``tau_{i,k} = (theta_i + 2 k pi) / omega_i``.
     delay_independent : ndarray of bool or None
         When one axis is ``tau``: values of the other axis stable for every delay.
-    delay_independent_cr : list of (float, float|None)
+    delay_independent_cr : list of GainInterval
         When the other axis is ``c_r``: the exact c_r intervals stable for every
         delay (eq. 8-14), ``None`` for an open upper end.
     fallback_cells : int
@@ -306,7 +306,7 @@ class StabilityChart:
     crossing_theta: np.ndarray | None = None
     crossing_direction: np.ndarray | None = None
     delay_independent: np.ndarray | None = None
-    delay_independent_cr: list[tuple[float, float | None]] = field(default_factory=list)
+    delay_independent_cr: list[GainInterval] = field(default_factory=list)
     fallback_cells: int = 0
     spot_checks: list[SpotCheck] = field(default_factory=list)
     seconds: float = 0.0
@@ -365,7 +365,7 @@ class StabilityChart:
             "unstable_roots_histogram": {
                 str(int(c)): int(f) for c, f in zip(counts, freq, strict=True)
             },
-            "delay_independent_cr": [list(iv) for iv in self.delay_independent_cr],
+            "delay_independent_cr": [iv.to_list() for iv in self.delay_independent_cr],
             "fallback_cells": self.fallback_cells,
             "spot_checks": [c.to_dict() for c in self.spot_checks],
             "seconds": self.seconds,
@@ -505,9 +505,7 @@ def stability_chart(
     )
     if o_axis is not None and o_axis.parameter == "adjustable_damping":
         unit = _qp_of(car.with_adjustable_damping(1.0))
-        result.delay_independent_cr = [
-            iv.to_list() for iv in delay_independent_gain_intervals(unit.p, unit.q)
-        ]
+        result.delay_independent_cr = delay_independent_gain_intervals(unit.p, unit.q)
     result.spot_checks = _spot_check(result, car, spot_checks, seed)
     result.seconds = time.perf_counter() - t0
     return result

@@ -64,9 +64,13 @@ def _isolate(c: np.ndarray, lo: float, hi: float) -> list[RealRoot]:
             continue
         # Near the root p(x) is round-off noise; stop at a relative bracket of a few ulps.
         x = brentq(
-            lambda t: npoly.polyval(t, c), a, b,
-            xtol=4e-16 * max(abs(a), abs(b)), rtol=4 * np.finfo(float).eps,
-            maxiter=400, disp=False,
+            lambda t: npoly.polyval(t, c),
+            a,
+            b,
+            xtol=4e-16 * max(abs(a), abs(b)),
+            rtol=4 * np.finfo(float).eps,
+            maxiter=400,
+            disp=False,
         )
         roots.append(RealRoot(float(x)))
     # Touching zeros (even multiplicity) and exact zeros at critical points.

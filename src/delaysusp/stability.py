@@ -136,6 +136,12 @@ class GainInterval:
         below = g <= self.hi if self.hi_closed else g < self.hi
         return above and below
 
+    def __str__(self) -> str:
+        hi = "inf" if math.isinf(self.hi) else f"{self.hi:.6g}"
+        return (
+            f"{'[' if self.lo_closed else '('}{self.lo:.6g}, {hi}{']' if self.hi_closed else ')'}"
+        )
+
     def to_list(self) -> list[float | None]:
         return [self.lo, None if math.isinf(self.hi) else self.hi]
 

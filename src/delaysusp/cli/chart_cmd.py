@@ -95,10 +95,7 @@ def run(args: argparse.Namespace) -> int:
         print(f"stability chart {x} x {y}: {d['cells']} cells, {d['stable_cells']} stable")
         print(f"  histogram of roots with Re s > 0: {d['unstable_roots_histogram']}")
         if chart.delay_independent_cr:
-            ivs = ", ".join(
-                f"[{lo:g}, {'inf' if hi is None else f'{hi:g}'}]"
-                for lo, hi in chart.delay_independent_cr
-            )
+            ivs = " U ".join(str(iv) for iv in chart.delay_independent_cr)
             print(f"  c_r stable for every delay: {ivs} N*s/m")
         ok = sum(c.agree for c in chart.spot_checks)
         print(f"  spectral spot checks: {ok}/{len(chart.spot_checks)} agree")

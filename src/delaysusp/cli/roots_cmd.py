@@ -124,9 +124,7 @@ def _run_locus(args, car) -> int:
         if analysis:
             print("analytic crossing delays (eq. 24):")
             for s in analysis.switches:
-                print(
-                    f"  tau = {s.tau:.6f} s  omega = {s.omega:.4f} rad/s  dir {s.direction:+d}"
-                )
+                print(f"  tau = {s.tau:.6f} s  omega = {s.omega:.4f} rad/s  dir {s.direction:+d}")
         worst = float(max(locus.max_residual.max(), 0.0))
         print(f"largest residual: {worst:.2e}")
     return 0

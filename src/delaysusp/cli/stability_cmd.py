@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import math
 
 from ..stability import StabilityAnalysis, quarter_car_stability
 from .common import add_model_options, add_output_options, model_from_args, number, print_json
@@ -23,11 +22,6 @@ def configure(parser: argparse.ArgumentParser) -> None:
     add_output_options(parser)
 
 
-def _interval_text(lo: float, hi: float | None, lo_closed: bool, hi_closed: bool) -> str:
-    hi_text = "inf" if hi is None or math.isinf(hi) else f"{hi:.6g}"
-    return f"{'[' if lo_closed else '('}{lo:.6g}, {hi_text}{']' if hi_closed else ')'}"
-
-
 def format_report(result: StabilityAnalysis, cr: float) -> str:
     """Readable multi-line summary of a stability analysis."""
     lines = [
@@ -37,13 +31,7 @@ def format_report(result: StabilityAnalysis, cr: float) -> str:
     verdict = "stable" if result.tau0_stable else f"UNSTABLE ({result.unstable_roots_tau0} roots)"
     lines.append(f"  tau = 0 (Routh-Hurwitz, first column {first}): {verdict}")
     if result.delay_independent_gain is not None:
-        ivs = (
-            " U ".join(
-                _interval_text(iv.lo, iv.hi, iv.lo_closed, iv.hi_closed)
-                for iv in result.delay_independent_gain
-            )
-            or "none"
-        )
+        ivs = " U ".join(str(iv) for iv in result.delay_independent_gain) or "none"
         lines.append(f"  c_r stable for every delay: {ivs} N*s/m")
     lines.append(
         "  this c_r is delay-independent: " + ("yes" if result.delay_independent else "no")

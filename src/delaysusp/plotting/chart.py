@@ -90,7 +90,7 @@ def plot_stability_chart(chart: StabilityChart, ax=None, *, curves: bool = True)
                 else:
                     ax.axhspan(*span, facecolor="none", hatch="//", edgecolor="tab:green", lw=0)
             ax.plot([], [], color="tab:green", lw=6, alpha=0.4, label="stable for every delay")
-        for lo, hi in chart.delay_independent_cr:
+        for lo, hi in (iv.to_list() for iv in chart.delay_independent_cr):
             for b in (lo, hi):
                 if b is not None and min(other) <= b <= max(other) and b > 0:
                     line = ax.axvline if chart.y.is_delay else ax.axhline
