@@ -1,0 +1,153 @@
+"""Figures for time-frequency and frequency-domain results (paper Figs. 5-7 and beyond)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from ..response import FrequencyResponse  # noqa: E402
+from ..timefreq import BandPower, Spectrogram  # noqa: E402
+
+__all__ = ["plot_spectrograms", "plot_band_power", "plot_frequency_response"]
+
+SIGNAL_LABELS = {
+    "body_acceleration": ("body acceleration", "(m/s²)²/Hz"),
+    "suspension_travel": ("suspension travel", "m²/Hz"),
+    "tire_load": ("dynamic tire load", "N²/Hz"),
+}
+
+
+def _mark_crossings(ax, crossings_hz: Sequence[float], fmax: float, horizontal: bool) -> None:
+    for i, f in enumerate(crossings_hz):
+        if f <= fmax:
+            kw = dict(color="white" if horizontal else "0.3", lw=0.8, ls="--", alpha=0.9)
+            (ax.axhline if horizontal else ax.axvline)(
+                f, **kw, label="crossing ω/2π" if i == 0 else None
+            )
+
+
+def plot_spectrograms(
+    grid: dict[tuple[str, float], Spectrogram],
+    *,
+    crossings_hz: Sequence[float] = (),
+    fmax: float | None = None,
+    dynamic_range_db: float = 80.0,
+):
+    """One spectrogram per (signal, delay), rows = signals, columns = delays.
+
+    Each signal (row) shares one colour scale across delays, so delays can be
+    compared by eye; the crossing frequencies ``omega_i / 2 pi`` [Hz] of the
+    stability analysis are drawn as dashed lines.
+
+    Returns
+    -------
+    (matplotlib.figure.Figure, numpy.ndarray of Axes)
+    """
+    signals = list(dict.fromkeys(k[0] for k in grid))
+    taus = sorted(dict.fromkeys(k[1] for k in grid))
+    fig, axes = plt.subplots(
+        len(signals),
+        len(taus),
+        figsize=(3.6 * len(taus) + 1.2, 2.6 * len(signals)),
+        squeeze=False,
+        constrained_layout=True,
+    )
+    for r, name in enumerate(signals):
+        specs = [grid[(name, tau)] for tau in taus]
+        top = max(float(np.max(s.psd_db())) for s in specs)
+        vmin = top - dynamic_range_db
+        mesh = None
+        for c, (tau, spec) in enumerate(zip(taus, specs, strict=True)):
+            ax = axes[r, c]
+            f_top = fmax or float(spec.frequencies[-1])
+            keep = spec.frequencies <= f_top
+            mesh = ax.pcolormesh(
+                spec.times,
+                spec.frequencies[keep],
+                spec.psd_db()[keep],
+                shading="nearest",
+                vmin=vmin,
+                vmax=top,
+                cmap="magma",
+                rasterized=True,
+            )
+            _mark_crossings(ax, crossings_hz, f_top, horizontal=True)
+            label, _ = SIGNAL_LABELS.get(name, (name, ""))
+            ax.set_title(f"{label}, τ = {tau:g} s", fontsize=9)
+            if r == len(signals) - 1:
+                ax.set_xlabel("time [s]")
+            if c == 0:
+                ax.set_ylabel("frequency [Hz]")
+        unit = SIGNAL_LABELS.get(name, (name, "unit²/Hz"))[1]
+        fig.colorbar(mesh, ax=axes[r, :], label=f"PSD [dB re 1 {unit}]", shrink=0.9)
+    return fig, axes
+
+
+def plot_band_power(results: dict[float, BandPower], *, signal: str = ""):
+    """Band power [unit²] over time, one panel per delay, log scale."""
+    taus = sorted(results)
+    fig, axes = plt.subplots(
+        1,
+        len(taus),
+        figsize=(4.2 * len(taus), 3.2),
+        squeeze=False,
+        sharey=True,
+        constrained_layout=True,
+    )
+    for ax, tau in zip(axes[0], taus, strict=True):
+        bp = results[tau]
+        floor = max(float(np.max(bp.power)) * 1e-12, 1e-300)
+        for (lo, hi), p, share in zip(bp.bands, bp.power, bp.share, strict=True):
+            ax.semilogy(
+                bp.times, np.maximum(p, floor), label=f"{lo:g}-{hi:g} Hz ({100 * share:.1f} %)"
+            )
+        ax.set_title(f"{SIGNAL_LABELS.get(signal, (signal,))[0]}, τ = {tau:g} s", fontsize=9)
+        ax.set_xlabel("time [s]")
+        ax.legend(fontsize=7)
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0, 0].set_ylabel("band power [unit²]")
+    return fig, axes
+
+
+def plot_frequency_response(
+    responses: Sequence[FrequencyResponse],
+    *,
+    crossings_hz: Sequence[float] = (),
+    outputs: Sequence[str] = ("body_acceleration", "suspension_travel", "tire_load"),
+):
+    """Bode-style gains of several delays on one figure, crossing frequencies marked."""
+    units = {
+        "body_acceleration": "(m/s²)/m",
+        "suspension_travel": "m/m",
+        "tire_load": "N/m",
+    }
+    fig, axes = plt.subplots(
+        len(outputs),
+        1,
+        figsize=(7.5, 2.4 * len(outputs) + 0.6),
+        sharex=True,
+        squeeze=False,
+        constrained_layout=True,
+    )
+    for ax, name in zip(axes[:, 0], outputs, strict=True):
+        for fr in responses:
+            style = "-" if fr.stable else ":"
+            tag = "" if fr.stable else " (unstable: not a steady state)"
+            ax.loglog(
+                fr.frequencies_hz,
+                np.maximum(fr.gain(name), 1e-300),
+                style,
+                label=f"τ = {fr.tau:g} s{tag}",
+            )
+        fmax = max(float(fr.frequencies_hz[-1]) for fr in responses)
+        _mark_crossings(ax, crossings_hz, fmax, horizontal=False)
+        ax.set_ylabel(f"|{SIGNAL_LABELS[name][0]}| [{units[name]}]", fontsize=8)
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0, 0].legend(fontsize=7)
+    axes[-1, 0].set_xlabel("frequency [Hz]")
+    return fig, axes
