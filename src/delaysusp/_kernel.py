@@ -1,0 +1,273 @@
+"""Compiled (numba) hot loop of the fixed-step RK4 delay integrator.
+
+No Python objects inside: every input is a float/int array or scalar. The
+algorithm is described in :mod:`delaysusp.integrate`; the plain-numpy
+reference path there implements the same steps independently, and the tests
+compare the two.
+
+Right-hand side and force laws
+------------------------------
+``x' = A x + B x_d + E w + b_force * F(law, params, x, x_d)``, with
+``x_d = x(t - tau)`` and outputs
+``y = C x + C_d x_d + D w + d_force * F``. Law codes (``params`` layout):
+
+``LAW_NONE = 0``
+    ``F = 0`` (the :class:`~delaysusp.model.LinearDDE` case).
+``LAW_CLIPPED_LINEAR = 1``
+    ``F = clip(g_d . x_d + g . x, f_min, f_max)``;
+    ``params = [f_min, f_max, g_d (n), g (n)]``. With infinite bounds and
+    ``g = 0`` this is ``B = b_force g_d^T`` (tests check the equality).
+``LAW_SEMIACTIVE = 2``
+    Passive semi-active damper driven by a delayed demand:
+    ``F* = g_d . x_d``, relative velocity ``v = r . x_d``; if ``F* v <= 0`` the
+    damper can only give ``c_min v``, else ``F = clip(F*, c_min v, c_max v)``;
+    ``params = [c_min, c_max, g_d (n), r (n)]`` (skyhook: ``g_d`` picks
+    ``c_sky z2'``; groundhook: ``-c_gnd z1'``).
+
+A new law adds one branch to :func:`force` and a code constant; nothing else
+in the loop changes.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+LAW_NONE = 0
+LAW_CLIPPED_LINEAR = 1
+LAW_SEMIACTIVE = 2
+
+
+@njit(cache=True, nogil=True, inline="always")
+def force(law, params, x, xd):
+    """Delayed actuator force ``F`` [N or model units] of law ``law`` (see module doc)."""
+    n = x.shape[0]
+    if law == LAW_CLIPPED_LINEAR:
+        f = 0.0
+        for j in range(n):
+            f += params[2 + j] * xd[j] + params[2 + n + j] * x[j]
+        if f < params[0]:
+            f = params[0]
+        if f > params[1]:
+            f = params[1]
+        return f
+    if law == LAW_SEMIACTIVE:
+        demand = 0.0
+        v = 0.0
+        for j in range(n):
+            demand += params[2 + j] * xd[j]
+            v += params[2 + n + j] * xd[j]
+        lo = params[0] * v
+        hi = params[1] * v
+        if demand * v <= 0.0:
+            return lo
+        if lo > hi:
+            lo, hi = hi, lo
+        if demand < lo:
+            return lo
+        if demand > hi:
+            return hi
+        return demand
+    return 0.0
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _spmv_add(mat, v, out):
+    """``out += M v`` for ``M = (rows, cols, values)`` (only the nonzeros)."""
+    rows, cols, vals = mat
+    for k in range(vals.shape[0]):
+        out[rows[k]] += vals[k] * v[cols[k]]
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _rhs(A, B, E, bf, law, params, x, xd, w, out):
+    """``out = A x + B xd + E w + bf F``; matrices as sparse triplets."""
+    for r in range(out.shape[0]):
+        out[r] = 0.0
+    _spmv_add(A, x, out)
+    _spmv_add(B, xd, out)
+    _spmv_add(E, w, out)
+    if law != LAW_NONE:
+        f = force(law, params, x, xd)
+        for r in range(out.shape[0]):
+            out[r] += bf[r] * f
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _outputs(C, Cd, D, df, law, params, x, xd, w, out):
+    """``out = C x + Cd xd + D w + df F``; matrices as sparse triplets."""
+    for r in range(out.shape[0]):
+        out[r] = 0.0
+    _spmv_add(C, x, out)
+    _spmv_add(Cd, xd, out)
+    _spmv_add(D, w, out)
+    if law != LAW_NONE:
+        f = force(law, params, x, xd)
+        for r in range(out.shape[0]):
+            out[r] += df[r] * f
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _hermite(t0, h, X, F0, F1, i, s, out):
+    """Cubic Hermite interpolant on ``[t0, t0 + h]`` (nodes ``X[i]``, ``X[i+1]``) at ``s``."""
+    u = (s - t0) / h
+    um = 1.0 - u
+    h00 = (1.0 + 2.0 * u) * um * um
+    h10 = u * um * um * h
+    h01 = u * u * (3.0 - 2.0 * u)
+    h11 = u * u * (u - 1.0) * h
+    for k in range(out.shape[0]):
+        out[k] = h00 * X[i, k] + h10 * F0[i, k] + h01 * X[i + 1, k] + h11 * F1[i, k]
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _delayed(s, t, X, Fs, Fe, icur, j, phi, out):
+    """State at ``s``: ``phi`` for ``s <= 0``, else Hermite on interval ``j`` (searched forward).
+
+    Intervals ``0 .. icur`` may be used; interval ``icur`` (the current step)
+    holds a guessed end point when the delay is shorter than the step.
+    """
+    if s <= t[0]:
+        for k in range(out.shape[0]):
+            out[k] = phi[k]
+        return j
+    while j < icur and t[j + 1] < s:
+        j += 1
+    _hermite(t[j], t[j + 1] - t[j], X, Fs, Fe, j, s, out)
+    return j
+
+
+@njit(cache=True, nogil=True)
+def integrate_kernel(
+    A, B, E, C, Cd, D, bf, df, law, params, tau, t, ws, wm, we, phi, bound, X, Fs, Fe, Y, store,
+    sumsq, peak,
+):
+    """RK4 over the node grid ``t``; see :func:`delaysusp.integrate.integrate_dde`.
+
+    Matrices are sparse triplets ``(rows, cols, values)``. Fills ``X`` (N+1, n)
+    with the state at the nodes, ``Fs``/``Fe`` (N, n) with ``x'`` at the start
+    (right limit) and end (left limit) of each step, ``Y`` (N+1, p) with the
+    outputs at the nodes when ``store``, ``sumsq`` with ``int y^2 dt``
+    (Simpson per step) and ``peak`` with ``max |y|``. The first stage reuses
+    the previous step's end derivative (first same as last) unless the input
+    jumps at the node or the delay is shorter than the step.
+
+    Returns
+    -------
+    steps : int
+        Steps completed (``N`` unless stopped).
+    diverged : bool
+        The state left ``|x_k| <= bound`` or became non-finite at node ``steps + 1``.
+    """
+    N = t.shape[0] - 1
+    n = X.shape[1]
+    p = sumsq.shape[0]
+    m = ws.shape[1]
+    x2 = np.empty(n)
+    x3 = np.empty(n)
+    x4 = np.empty(n)
+    k2 = np.empty(n)
+    k3 = np.empty(n)
+    k4 = np.empty(n)
+    xd1 = np.empty(n)
+    xd2 = np.empty(n)
+    xd4 = np.empty(n)
+    xm = np.empty(n)
+    ys = np.empty(p)
+    ym = np.empty(p)
+    ye = np.empty(p)
+    delay = tau > 0.0
+    for k in range(p):
+        sumsq[k] = 0.0
+        peak[k] = 0.0
+    for k in range(n):
+        X[0, k] = phi[k]
+    j = 0
+    for i in range(N):
+        t0 = t[i]
+        h = t[i + 1] - t0
+        x = X[i]
+        overlap = delay and h > tau
+        same = i > 0 and not overlap
+        if same:
+            for c in range(m):
+                if ws[i, c] != we[i - 1, c]:
+                    same = False
+        if same:  # FSAL: x, x(t - tau) and w are those at the previous step's end
+            for k in range(n):
+                Fs[i, k] = Fe[i - 1, k]
+            for k in range(p):
+                ys[k] = ye[k]
+        else:
+            if delay:
+                j = _delayed(t0 - tau, t, X, Fs, Fe, i - 1 if i > 0 else 0, j, phi, xd1)
+            else:
+                for k in range(n):
+                    xd1[k] = x[k]
+            _rhs(A, B, E, bf, law, params, x, xd1, ws[i], Fs[i])
+            _outputs(C, Cd, D, df, law, params, x, xd1, ws[i], ys)
+        k1 = Fs[i]
+        iters = 1
+        if overlap:
+            iters = 4
+            for k in range(n):  # predictor for the current interval's end
+                X[i + 1, k] = x[k] + h * k1[k]
+                Fe[i, k] = k1[k]
+        jstart = j
+        for _ in range(iters):
+            j = jstart
+            if delay:
+                j = _delayed(t0 + 0.5 * h - tau, t, X, Fs, Fe, i, j, phi, xd2)
+            for k in range(n):
+                x2[k] = x[k] + 0.5 * h * k1[k]
+            if not delay:
+                for k in range(n):
+                    xd2[k] = x2[k]
+            _rhs(A, B, E, bf, law, params, x2, xd2, wm[i], k2)
+            for k in range(n):
+                x3[k] = x[k] + 0.5 * h * k2[k]
+            if not delay:
+                for k in range(n):
+                    xd2[k] = x3[k]
+            _rhs(A, B, E, bf, law, params, x3, xd2, wm[i], k3)
+            for k in range(n):
+                x4[k] = x[k] + h * k3[k]
+            if delay:
+                j = _delayed(t0 + h - tau, t, X, Fs, Fe, i, j, phi, xd4)
+            else:
+                for k in range(n):
+                    xd4[k] = x4[k]
+            _rhs(A, B, E, bf, law, params, x4, xd4, we[i], k4)
+            for k in range(n):
+                X[i + 1, k] = x[k] + h / 6.0 * (k1[k] + 2.0 * k2[k] + 2.0 * k3[k] + k4[k])
+            if not delay:
+                for k in range(n):
+                    xd4[k] = X[i + 1, k]
+            elif overlap:
+                j = _delayed(t0 + h - tau, t, X, Fs, Fe, i, jstart, phi, xd4)
+            _rhs(A, B, E, bf, law, params, X[i + 1], xd4, we[i], Fe[i])
+        # divergence check on the new node
+        bad = False
+        for k in range(n):
+            if not (abs(X[i + 1, k]) <= bound):
+                bad = True
+        if bad:
+            return i, True
+        # outputs: Simpson on [t0, t0 + h] with the Hermite midpoint
+        _hermite(t0, h, X, Fs, Fe, i, t0 + 0.5 * h, xm)
+        if overlap:
+            _delayed(t0 + 0.5 * h - tau, t, X, Fs, Fe, i, jstart, phi, xd2)
+        elif not delay:
+            for k in range(n):
+                xd2[k] = xm[k]
+        _outputs(C, Cd, D, df, law, params, xm, xd2, wm[i], ym)
+        _outputs(C, Cd, D, df, law, params, X[i + 1], xd4, we[i], ye)
+        for k in range(p):
+            sumsq[k] += h / 6.0 * (ys[k] * ys[k] + 4.0 * ym[k] * ym[k] + ye[k] * ye[k])
+            a = max(abs(ys[k]), abs(ym[k]), abs(ye[k]))
+            if a > peak[k]:
+                peak[k] = a
+            if store:
+                Y[i, k] = ys[k]
+                Y[i + 1, k] = ye[k]
+    return N, False

@@ -1,0 +1,137 @@
+"""Independent tight-tolerance reference: method of steps with ``scipy.integrate.solve_ivp``.
+
+Slow (Python right-hand side), for verification only: tests and the
+benchmark compare :mod:`delaysusp.integrate` against it. The interval is cut
+at every multiple of ``tau``, at the input's breakpoints and at their
+delay-propagated copies; on each piece ``x(t - tau)`` comes from the dense
+output (DOP853's 7th-order interpolant) of pieces already solved, so the
+right-hand side is smooth on each piece and DOP853 keeps its order.
+``int y^2 dt`` is integrated as extra states, so the RMS values carry the
+solver's tolerance, not a quadrature error.
+"""
+
+from __future__ import annotations
+
+import bisect
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from .model import LinearDDE
+
+__all__ = ["MosSolution", "method_of_steps"]
+
+
+@dataclass
+class MosSolution:
+    """Piecewise dense solution and output integrals."""
+
+    starts: list[float]
+    pieces: list
+    n: int
+    integral_y2: np.ndarray
+    duration: float
+    tau: float
+    phi: np.ndarray
+
+    def state(self, t) -> np.ndarray:
+        """``x(t)`` [states x len(t)], ``phi`` for ``t <= 0``."""
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        out = np.empty((self.n, t.size))
+        for k, tk in enumerate(t):
+            out[:, k] = self._at(tk)
+        return out
+
+    def _at(self, s: float) -> np.ndarray:
+        if s <= 0:
+            return self.phi
+        i = max(bisect.bisect_right(self.starts, s) - 1, 0)
+        return self.pieces[i](s)[: self.n]
+
+    @property
+    def rms(self) -> np.ndarray:
+        """RMS of each output over ``[0, duration]``."""
+        return np.sqrt(self.integral_y2 / self.duration)
+
+
+def method_of_steps(
+    dde: LinearDDE,
+    tau: float,
+    forcing,
+    duration: float,
+    *,
+    breakpoints=(),
+    history=None,
+    rtol: float = 1e-12,
+    atol: float = 1e-14,
+    levels: int = 6,
+) -> MosSolution:
+    """Solve ``x' = A x + B x(t - tau) + E w(t)`` on ``[0, duration]`` by the method of steps.
+
+    Parameters
+    ----------
+    dde : LinearDDE
+    tau : float
+        Delay [s], >= 0 (0: an ODE with ``A + B``).
+    forcing : callable or None
+        Scalar-input ``w(t)`` (vectorised) or None.
+    duration : float
+        [s].
+    breakpoints : sequence of float
+        Input discontinuities [s].
+    history : array_like, optional
+        Constant past ``phi``.
+    rtol, atol : float
+        DOP853 tolerances.
+    levels : int
+        Delay-propagated copies of each breakpoint used as restart points.
+    """
+    A, B, E, C, Cd, D = dde.A, dde.B, dde.E, dde.C, dde.C_delayed, dde.D
+    n, m = A.shape[0], E.shape[1]
+    phi = np.zeros(n) if history is None else np.asarray(history, dtype=float)
+    w = (lambda t: np.zeros(m)) if forcing is None else (lambda t: np.atleast_1d(forcing(t)))
+    cuts = {0.0, float(duration)}
+    bps = [b for b in breakpoints if 0 < b < duration]
+    cuts.update(bps)
+    if tau > 0:
+        for b in [0.0, *bps]:
+            for k in range(1, levels + 1):
+                if b + k * tau < duration:
+                    cuts.add(b + k * tau)
+        k = 1
+        while k * tau < duration:
+            cuts.add(k * tau)
+            k += 1
+    cuts = sorted(cuts)
+    sol = MosSolution([], [], n, np.zeros(C.shape[0]), float(duration), float(tau), phi)
+    x0 = np.concatenate([phi, np.zeros(C.shape[0])])
+    for a, b in zip(cuts[:-1], cuts[1:], strict=True):
+        if b - a <= 1e-14 * max(1.0, b):
+            continue
+
+        def rhs(t, z, a=a, b=b):
+            x = z[:n]
+            # inside the piece: right limit at a, left limit at b
+            ww = w(min(max(t, a + 1e-12 * (b - a)), b - 1e-12 * (b - a)))
+            if tau > 0:
+                xd = sol._at(t - tau)
+            else:
+                xd = x
+            dx = A @ x + B @ xd + E @ ww
+            y = C @ x + Cd @ xd + D @ ww
+            return np.concatenate([dx, y * y])
+
+        res = solve_ivp(
+            rhs, (a, b), x0, method="DOP853", rtol=rtol, atol=atol, dense_output=True
+        )
+        if not res.success:  # pragma: no cover - reference solver failure
+            raise RuntimeError(res.message)
+        sol.starts.append(a)
+        sol.pieces.append(res.sol)
+        x0 = res.y[:, -1]
+        if not np.all(np.isfinite(x0)) or math.isinf(np.max(np.abs(x0))):
+            raise RuntimeError("reference solution diverged")
+    sol.integral_y2 = x0[n:].copy()
+    return sol

@@ -1,0 +1,476 @@
+"""Fixed-step RK4 integrator for single-delay systems, with a compiled and a reference path.
+
+Solves ``x'(t) = A x(t) + B x(t - tau) + E w(t) + b_force F(x(t), x(t - tau))``
+for ``0 <= t <= T`` with a constant past ``x(t) = phi`` for ``t <= 0`` (zero by
+default), and the outputs ``y = C x + C_d x(t - tau) + D w + d_force F``.
+The linear case is a :class:`~delaysusp.model.LinearDDE` (``F = 0``); a
+:class:`ForceLaw` adds a nonlinear, clipped delayed force through the same
+kernel (the semi-active control laws: skyhook, groundhook, damping bounds
+``[c_min, c_max]`` and passivity, see :mod:`delaysusp._kernel` for the law
+codes and their parameter arrays). With a linear unclipped law and ``B = 0``
+the result equals the ``LinearDDE`` with ``B = b_force g_d^T``.
+
+Method
+------
+* Classical 4th-order Runge-Kutta on a node grid: the uniform grid
+  ``k h`` (``h = T / ceil(T / dt)``) plus the breakpoints of the input
+  (discontinuities of ``w`` or its derivatives) and their delay-propagated
+  copies ``b + k tau`` (``k = 1 .. PROPAGATION_LEVELS``, from ``b = 0`` too,
+  where the constant past meets the solution); each propagation smooths the
+  jump by one derivative, so after a few levels they no longer affect a
+  4th-order method. A step therefore never straddles a discontinuity.
+* Delayed values ``x(s - tau)`` from the continuous extension: the cubic
+  Hermite interpolant of the stored nodes and their derivatives (left and
+  right limits kept separately, so jumps of ``w`` do not leak), error
+  ``O(h^4)``, matching RK4.
+* ``tau`` not a multiple of ``h`` needs nothing special (the interpolant
+  is evaluated anywhere). ``tau < h``: the delayed argument falls inside the
+  current step; the step is iterated with the interpolant of the step
+  itself (predictor: Euler, 3 corrections). ``tau = 0``: ``x(t - 0) = x(t)``
+  exactly.
+* Indices on the fly: ``int y^2 dt`` by Simpson per step (midpoint from the
+  interpolant, 4th order) and ``max |y|``, so batches need no series.
+* Divergence: the integration stops at the first node where a state is
+  non-finite or exceeds ``state_bound`` in magnitude (SI units); nothing
+  overflows and no warning is raised.
+
+The compiled kernel (:mod:`delaysusp._kernel`, numba, ``cache=True``,
+``nogil=True``) and :func:`_integrate_reference` (plain numpy, one step at a
+time, delayed values by ``searchsorted``) implement the same scheme
+independently; tests compare them.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+
+from .model import LinearDDE
+
+__all__ = [
+    "ForceLaw",
+    "Trajectory",
+    "integrate_dde",
+    "node_grid",
+    "default_step",
+    "DEFAULT_STATE_BOUND",
+    "PROPAGATION_LEVELS",
+    "PHASE_TOLERANCE",
+    "prepare_grid",
+]
+
+#: Largest |state| [SI] before a run counts as diverged (far from overflow, beyond any car).
+DEFAULT_STATE_BOUND = 1.0e3
+#: Delay-propagated copies of each breakpoint that become step boundaries.
+PROPAGATION_LEVELS = 5
+#: RK4 phase error allowed over the whole run by :func:`default_step` [rad].
+PHASE_TOLERANCE = 4.0e-5
+#: Largest ``h omega_max`` of the default step.
+MAX_STEP_PHASE = 0.1
+
+Forcing = Callable[[np.ndarray], np.ndarray]
+Method = Literal["compiled", "reference"]
+
+_LAW_CODES = {"none": 0, "clipped_linear": 1, "semiactive": 2}
+
+
+@dataclass(frozen=True, eq=False)
+class ForceLaw:
+    """A delayed actuator force ``F`` entering ``x'`` through ``b_force`` and ``y`` through ``d_force``.
+
+    Parameters
+    ----------
+    kind : {"clipped_linear", "semiactive"}
+        Law (see :mod:`delaysusp._kernel`).
+    params : array_like
+        Parameter array of the law, e.g. ``[f_min, f_max, g_d (n), g (n)]``.
+    b_force : array_like, shape (n,)
+        How ``F`` enters the state derivative (e.g. ``[0, 0, 1/m1, -1/m2]``).
+    d_force : array_like, shape (p,), optional
+        How ``F`` enters the outputs (zeros by default).
+    """
+
+    kind: Literal["clipped_linear", "semiactive"]
+    params: np.ndarray
+    b_force: np.ndarray
+    d_force: np.ndarray | None = None
+
+    def __post_init__(self) -> None:
+        if self.kind not in ("clipped_linear", "semiactive"):
+            raise ValueError(f"unknown force law {self.kind!r}")
+        params = np.array(self.params, dtype=float).ravel()
+        b = np.array(self.b_force, dtype=float).ravel()
+        if params.size != 2 + 2 * b.size:
+            raise ValueError(f"params must have 2 + 2 n = {2 + 2 * b.size} entries")
+        object.__setattr__(self, "params", params)
+        object.__setattr__(self, "b_force", b)
+        if self.d_force is not None:
+            object.__setattr__(self, "d_force", np.array(self.d_force, dtype=float).ravel())
+
+    @property
+    def code(self) -> int:
+        """Kernel law code."""
+        return _LAW_CODES[self.kind]
+
+
+@dataclass(frozen=True, eq=False)
+class Trajectory:
+    """Raw integrator output on the node grid.
+
+    Attributes
+    ----------
+    t : ndarray, shape (N+1,)
+        Node times [s] (uniform grid plus breakpoints).
+    uniform : ndarray of int
+        Indices of the uniform grid ``k h`` in ``t``.
+    x : ndarray, shape (N+1, n)
+        States at the nodes; rows after a divergence are not valid.
+    y : ndarray, shape (N+1, p) or None
+        Outputs at the nodes (right limits; the last node the left limit).
+    integral_y2 : ndarray, shape (p,)
+        ``int_0^T_end y^2 dt``.
+    peak : ndarray, shape (p,)
+        ``max |y|`` over ``[0, T_end]``.
+    steps : int
+        Steps completed; ``T_end = t[steps]``.
+    diverged : bool
+    diverged_at : float or None
+        Time of the first node beyond the bound [s].
+    h : float
+        Uniform step [s].
+    """
+
+    t: np.ndarray
+    uniform: np.ndarray
+    x: np.ndarray
+    y: np.ndarray | None
+    integral_y2: np.ndarray
+    peak: np.ndarray
+    steps: int
+    diverged: bool
+    diverged_at: float | None
+    h: float
+
+    @property
+    def t_end(self) -> float:
+        """End of the valid solution [s]."""
+        return float(self.t[self.steps])
+
+    @property
+    def rms(self) -> np.ndarray:
+        """``sqrt(int y^2 dt / T_end)`` per output."""
+        te = self.t_end
+        return np.sqrt(self.integral_y2 / te) if te > 0 else np.zeros_like(self.integral_y2)
+
+
+def default_step(
+    dde: LinearDDE, tau: float, max_frequency: float = 0.0, duration: float = 20.0
+) -> float:
+    """Default step [s] from the fastest mode, the run length and the delay.
+
+    ``omega_max`` [rad/s] is the largest ``|lambda|`` of ``A`` and ``A + B``
+    (the modes without and with the delayed loop closed) or ``2 pi
+    max_frequency`` of the input. RK4's phase error per step is
+    ``(h omega)^5 / 120``, so after ``omega T / (h omega)`` steps it is
+    ``omega T (h omega)^4 / 120``; the step keeps that below
+    :data:`PHASE_TOLERANCE`, with ``h omega <= 0.1``. For the paper's 20 s
+    near-critical case (``omega T = 1670``) this gives ``h omega = 0.041`` and
+    RMS values within 6e-6 of the method-of-steps reference (the tests check
+    1e-4 for the paper's cases). If ``tau > 0`` the step is also at most
+    ``tau`` (no iteration inside a step).
+    """
+    lam = np.concatenate([np.linalg.eigvals(dde.A), np.linalg.eigvals(dde.A + dde.B)])
+    omega = max(float(np.max(np.abs(lam))), 2.0 * math.pi * float(max_frequency), 1e-6)
+    span = max(omega * float(duration), 1.0)
+    h = min(MAX_STEP_PHASE, (120.0 * PHASE_TOLERANCE / span) ** 0.25) / omega
+    if tau > 0:
+        h = min(h, tau)
+    return h
+
+
+def node_grid(
+    duration: float, dt: float, tau: float, breakpoints: Sequence[float] = ()
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
+    """Node times: uniform ``k h`` plus breakpoints and their delay copies in ``(0, T)``.
+
+    Returns
+    -------
+    t : ndarray
+        Sorted node times [s], ``t[0] = 0``, ``t[-1] = duration``.
+    uniform : ndarray of int
+        Indices of the uniform nodes.
+    jumps : ndarray of int
+        Indices of nodes that are input breakpoints (``w`` may jump there).
+    h : float
+        The uniform step ``duration / ceil(duration / dt)`` [s].
+    """
+    steps = max(1, math.ceil(duration / dt - 1e-9))
+    h = duration / steps
+    uniform = np.arange(steps + 1) * h
+    uniform[-1] = duration
+    src = np.unique(np.asarray(list(breakpoints), dtype=float))
+    src = src[(src > 0) & (src < duration)]
+    extra = [src]
+    if tau > 0:
+        base = np.concatenate([[0.0], src])
+        for k in range(1, PROPAGATION_LEVELS + 1):
+            extra.append(base + k * tau)
+    cand = np.unique(np.concatenate(extra)) if extra else np.zeros(0)
+    cand = cand[(cand > 0) & (cand < duration)]
+    # drop candidates that coincide with a uniform node (within 1e-9 h)
+    idx = np.clip(np.rint(cand / h).astype(np.int64), 0, steps)
+    cand = cand[np.abs(uniform[idx] - cand) > 1e-9 * h]
+    t = np.concatenate([uniform, cand])
+    order = np.argsort(t, kind="stable")
+    t = t[order]
+    inverse = np.empty_like(order)
+    inverse[order] = np.arange(order.size)
+    uni = inverse[: steps + 1]
+    jumps = np.searchsorted(t, src) if src.size else np.zeros(0, dtype=np.int64)
+    return t, uni, jumps, h
+
+
+def _sample_forcing(forcing: Forcing, t: np.ndarray, jumps: np.ndarray, m: int, h: float):
+    """Input at each step's start (right limit), midpoint, end (left limit)."""
+
+    def call(tt):
+        w = np.asarray(forcing(tt), dtype=float)
+        return w.reshape(tt.size, m) if w.ndim <= 1 else w.reshape(tt.size, m)
+
+    w_nodes = call(t)
+    ws = np.ascontiguousarray(w_nodes[:-1])
+    we = np.array(w_nodes[1:])
+    wm = np.ascontiguousarray(call(0.5 * (t[:-1] + t[1:])))
+    jumps = jumps[jumps > 0]
+    if jumps.size:
+        we[jumps - 1] = call(t[jumps] - 1e-9 * h)
+    return ws, wm, np.ascontiguousarray(we)
+
+
+def integrate_dde(
+    dde: LinearDDE,
+    tau: float,
+    forcing: Forcing | None,
+    duration: float,
+    dt: float,
+    *,
+    breakpoints: Sequence[float] = (),
+    history: Sequence[float] | np.ndarray | None = None,
+    force_law: ForceLaw | None = None,
+    state_bound: float = DEFAULT_STATE_BOUND,
+    store: bool = True,
+    method: Method = "compiled",
+    grid=None,
+) -> Trajectory:
+    """Integrate a single-delay system on ``[0, duration]``.
+
+    Parameters
+    ----------
+    dde : LinearDDE
+        ``A, B, E`` and the outputs ``C, C_delayed, D``.
+    tau : float
+        Delay [s], >= 0.
+    forcing : callable or None
+        ``w(t)``: array of times -> array ``(len(t),)`` or ``(len(t), m)``; None is zero input.
+    duration : float
+        End time ``T`` [s], > 0.
+    dt : float
+        Step [s], > 0 (rounded down so that it divides ``duration``).
+    breakpoints : sequence of float
+        Times where ``w`` or its low derivatives jump [s].
+    history : array_like, shape (n,), optional
+        Constant past ``x(t) = phi`` for ``t <= 0`` (also ``x(0)``); zero by default.
+    force_law : ForceLaw, optional
+        Nonlinear delayed force added to the linear right-hand side.
+    state_bound : float
+        Divergence threshold on ``|x_k|`` [SI].
+    store : bool
+        Keep outputs at every node (``Trajectory.y``); indices are always computed.
+    method : {"compiled", "reference"}
+        numba kernel or the plain-numpy reference path.
+    grid : tuple, optional
+        A precomputed :func:`node_grid` result plus samples (batch reuse).
+
+    Returns
+    -------
+    Trajectory
+    """
+    tau = float(tau)
+    if not (math.isfinite(tau) and tau >= 0):
+        raise ValueError(f"tau must be finite and >= 0, got {tau!r}")
+    if not (math.isfinite(duration) and duration > 0):
+        raise ValueError(f"duration must be finite and > 0, got {duration!r}")
+    if not (math.isfinite(dt) and dt > 0):
+        raise ValueError(f"dt must be finite and > 0, got {dt!r}")
+    n, m, p = dde.order, dde.E.shape[1], dde.C.shape[0]
+    if grid is None:
+        grid = prepare_grid(forcing, m, duration, dt, tau, breakpoints)
+    t, uniform, h, ws, wm, we = grid
+    phi = np.zeros(n) if history is None else np.array(history, dtype=float).ravel()
+    if phi.shape != (n,) or not np.all(np.isfinite(phi)):
+        raise ValueError(f"history must be {n} finite numbers")
+    if force_law is None:
+        law, params, bf, df = 0, np.zeros(1), np.zeros(n), np.zeros(p)
+    else:
+        law, params, bf = force_law.code, force_law.params, force_law.b_force
+        df = np.zeros(p) if force_law.d_force is None else force_law.d_force
+        if bf.shape != (n,) or df.shape != (p,):
+            raise ValueError("force law vectors do not match the system size")
+    N = t.size - 1
+    X = np.zeros((N + 1, n))
+    Fs = np.zeros((N, n))
+    Fe = np.zeros((N, n))
+    Y = np.zeros((N + 1, p) if store else (1, p))
+    sumsq = np.zeros(p)
+    peak = np.zeros(p)
+    args = (
+        np.ascontiguousarray(dde.A), np.ascontiguousarray(dde.B), np.ascontiguousarray(dde.E),
+        np.ascontiguousarray(dde.C), np.ascontiguousarray(dde.C_delayed),
+        np.ascontiguousarray(dde.D), bf, df, int(law), params, tau, t, ws, wm, we, phi,
+        float(state_bound), X, Fs, Fe, Y, bool(store), sumsq, peak,
+    )  # fmt: skip
+    if method == "compiled":
+        from ._kernel import integrate_kernel
+
+        sparse = tuple(_sparse(M) for M in args[:6])
+        steps, diverged = integrate_kernel(*sparse, *args[6:])
+    elif method == "reference":
+        steps, diverged = _integrate_reference(*args)
+    else:
+        raise ValueError(f"method must be 'compiled' or 'reference', got {method!r}")
+    steps = int(steps)
+    return Trajectory(
+        t=t,
+        uniform=uniform,
+        x=X,
+        y=Y if store else None,
+        integral_y2=sumsq,
+        peak=peak,
+        steps=steps,
+        diverged=bool(diverged),
+        diverged_at=float(t[steps + 1]) if diverged else None,
+        h=h,
+    )
+
+
+def _sparse(M: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Nonzeros of ``M`` as ``(rows, cols, values)`` for the kernel."""
+    rows, cols = np.nonzero(M)
+    return rows.astype(np.int64), cols.astype(np.int64), np.ascontiguousarray(M[rows, cols])
+
+
+def prepare_grid(forcing, m, duration, dt, tau, breakpoints=()):
+    """Node grid and input samples ``(t, uniform, h, w_start, w_mid, w_end)`` for reuse."""
+    t, uniform, jumps, h = node_grid(duration, dt, tau, breakpoints)
+    if forcing is None:
+        zeros = np.zeros((t.size - 1, m))
+        ws, wm, we = zeros, zeros, zeros
+    else:
+        ws, wm, we = _sample_forcing(forcing, t, jumps, m, h)
+    return t, uniform, h, ws, wm, we
+
+
+# ---------------------------------------------------------------------------
+# plain-numpy reference path (same scheme, written independently of the kernel)
+
+
+@dataclass
+class _RefSystem:
+    A: np.ndarray
+    B: np.ndarray
+    E: np.ndarray
+    C: np.ndarray
+    Cd: np.ndarray
+    D: np.ndarray
+    bf: np.ndarray
+    df: np.ndarray
+    law: int
+    params: np.ndarray
+    extra: dict = field(default_factory=dict)
+
+    def force(self, x, xd) -> float:
+        n = x.size
+        pr = self.params
+        if self.law == 1:
+            return float(np.clip(pr[2 : 2 + n] @ xd + pr[2 + n :] @ x, pr[0], pr[1]))
+        if self.law == 2:
+            demand = pr[2 : 2 + n] @ xd
+            v = pr[2 + n :] @ xd
+            if demand * v <= 0:
+                return float(pr[0] * v)
+            lo, hi = sorted((pr[0] * v, pr[1] * v))
+            return float(np.clip(demand, lo, hi))
+        return 0.0
+
+    def f(self, x, xd, w):
+        return self.A @ x + self.B @ xd + self.E @ w + self.bf * self.force(x, xd)
+
+    def y(self, x, xd, w):
+        return self.C @ x + self.Cd @ xd + self.D @ w + self.df * self.force(x, xd)
+
+
+def _hermite_np(t0, t1, x0, f0, x1, f1, s):
+    h = t1 - t0
+    u = (s - t0) / h
+    return (
+        (2 * u**3 - 3 * u**2 + 1) * x0
+        + (u**3 - 2 * u**2 + u) * h * f0
+        + (-2 * u**3 + 3 * u**2) * x1
+        + (u**3 - u**2) * h * f1
+    )
+
+
+def _integrate_reference(
+    A, B, E, C, Cd, D, bf, df, law, params, tau, t, ws, wm, we, phi, bound, X, Fs, Fe, Y, store,
+    sumsq, peak,
+):  # fmt: skip
+    sys_ = _RefSystem(A, B, E, C, Cd, D, bf, df, law, params)
+    N = t.size - 1
+    X[0] = phi
+
+    def delayed(s, last, fallback):
+        if tau == 0:
+            return fallback
+        if s <= 0:
+            return phi.copy()
+        j = int(np.searchsorted(t[: last + 2], s, side="left")) - 1
+        j = min(max(j, 0), last)
+        return _hermite_np(t[j], t[j + 1], X[j], Fs[j], X[j + 1], Fe[j], s)
+
+    for i in range(N):
+        t0, t1 = t[i], t[i + 1]
+        h = t1 - t0
+        x = X[i].copy()
+        Fs[i] = sys_.f(x, delayed(t0 - tau, max(i - 1, 0), x), ws[i])
+        k1 = Fs[i].copy()
+        ys = sys_.y(x, delayed(t0 - tau, max(i - 1, 0), x), ws[i])
+        iters = 1
+        if 0 < tau < h:
+            iters = 4
+            X[i + 1] = x + h * k1
+            Fe[i] = k1
+        for _ in range(iters):
+            x2 = x + 0.5 * h * k1
+            k2 = sys_.f(x2, delayed(t0 + 0.5 * h - tau, i, x2), wm[i])
+            x3 = x + 0.5 * h * k2
+            k3 = sys_.f(x3, delayed(t0 + 0.5 * h - tau, i, x3), wm[i])
+            x4 = x + h * k3
+            k4 = sys_.f(x4, delayed(t1 - tau, i, x4), we[i])
+            xn = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+            X[i + 1] = xn
+            Fe[i] = sys_.f(xn, delayed(t1 - tau, i, xn), we[i])
+        if not np.all(np.abs(X[i + 1]) <= bound):
+            return i, True
+        xm = _hermite_np(t0, t1, x, k1, X[i + 1], Fe[i], t0 + 0.5 * h)
+        ym = sys_.y(xm, delayed(t0 + 0.5 * h - tau, i, xm), wm[i])
+        ye = sys_.y(X[i + 1], delayed(t1 - tau, i, X[i + 1]), we[i])
+        sumsq += h / 6 * (ys**2 + 4 * ym**2 + ye**2)
+        np.maximum(peak, np.max(np.abs([ys, ym, ye]), axis=0), out=peak)
+        if store:
+            Y[i] = ys
+            Y[i + 1] = ye
+    return N, False

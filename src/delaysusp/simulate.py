@@ -1,0 +1,448 @@
+"""Time-domain simulation of the delayed quarter car over a road, and batches of them.
+
+:func:`simulate` integrates eq. (1) of [1]_ (through
+:func:`~delaysusp.model.quarter_car_dde` and
+:func:`~delaysusp.integrate.integrate_dde`) over a road from
+:mod:`delaysusp.roads` and returns the section-4 performance indices (RMS and
+peak of body acceleration, suspension travel and dynamic tire load) with the
+series. :func:`simulate_batch` runs many parameter sets (any model field and
+``tau``) on all cores: the compiled kernel releases the GIL, so a thread pool
+runs one simulation per core with no copying, and only the indices come back
+unless series are asked for (memory grows with the batch, not with the steps).
+
+The default step (:func:`~delaysusp.integrate.default_step`) comes from the
+fastest mode and ``tau``; results are then within 1e-4 (relative) of a
+converged reference, which the tests check against an independent
+``solve_ivp`` method-of-steps solution.
+
+References
+----------
+.. [1] Wang C., Luo X., Zhang Y. "Time-Frequency Stability Analysis of
+   Semi-Active Suspension System". Automotive Engineer 2023(8): 21-29.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Sequence
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .indices import INDEX_NAMES
+from .integrate import (
+    DEFAULT_STATE_BOUND,
+    ForceLaw,
+    Method,
+    default_step,
+    integrate_dde,
+    prepare_grid,
+)
+from .model import QUARTER_CAR_STATES, QuarterCar, quarter_car_dde
+from .roads import Road
+
+__all__ = ["SimulationResult", "BatchResult", "simulate", "simulate_batch", "SIGNAL_UNITS"]
+
+#: Units of every signal in :attr:`SimulationResult.signals`, also used for CSV headers.
+SIGNAL_UNITS = {
+    "body_acceleration": "m_s2",
+    "suspension_travel": "m",
+    "tire_load": "N",
+    "road_displacement": "m",
+    "z1": "m",
+    "z2": "m",
+    "z1_dot": "m_s",
+    "z2_dot": "m_s",
+}
+
+
+@dataclass(frozen=True, eq=False)
+class SimulationResult:
+    """One simulation: series, indices and how it ended.
+
+    Attributes
+    ----------
+    t : ndarray
+        Uniform sample times ``k dt`` [s] up to the end of the valid solution
+        (empty when series were not kept).
+    signals : dict of str -> ndarray
+        ``body_acceleration`` [m/s^2], ``suspension_travel`` [m], ``tire_load``
+        (dynamic, ``k1 (z1 - q)``) [N], ``road_displacement`` [m] and the states
+        ``z1``, ``z2`` [m], ``z1_dot``, ``z2_dot`` [m/s] at ``t``.
+    rms, peak : dict of str -> float
+        RMS ``sqrt((1/T) int_0^T y^2 dt)`` and ``max |y|`` of the three indices
+        over the simulated window (up to ``diverged_at`` if it diverged).
+    tire_load_ratio : float
+        RMS dynamic tire load over the static load ``(m1 + m2) g`` (road holding).
+    tire_load_peak_ratio : float
+        Peak dynamic tire load over the static load (> 1: the wheel lifts off).
+    diverged : bool
+        The state became non-finite or exceeded ``state_bound``.
+    diverged_at : float or None
+        When [s].
+    dt : float
+        Uniform step used [s].
+    tau : float
+        Delay [s].
+    duration : float
+        Requested duration [s].
+    car : QuarterCar
+    road : Road
+    """
+
+    t: np.ndarray
+    signals: dict[str, np.ndarray]
+    rms: dict[str, float]
+    peak: dict[str, float]
+    tire_load_ratio: float
+    tire_load_peak_ratio: float
+    diverged: bool
+    diverged_at: float | None
+    dt: float
+    tau: float
+    duration: float
+    car: QuarterCar | None = None
+    road: Road | None = None
+    steps: int = 0
+
+    @property
+    def t_end(self) -> float:
+        """End of the valid solution [s]."""
+        return self.diverged_at if self.diverged_at is not None else self.duration
+
+    def to_dict(self, series: bool = False) -> dict:
+        """JSON-ready summary; ``series=True`` adds the sampled signals."""
+        out = {
+            "tau_s": self.tau,
+            "duration_s": self.duration,
+            "dt_s": self.dt,
+            "steps": self.steps,
+            "rms": dict(self.rms),
+            "peak": dict(self.peak),
+            "tire_load_ratio": self.tire_load_ratio,
+            "tire_load_peak_ratio": self.tire_load_peak_ratio,
+            "diverged": self.diverged,
+            "diverged_at": self.diverged_at,
+            "units": {
+                "body_acceleration": "m/s^2",
+                "suspension_travel": "m",
+                "tire_load": "N",
+            },
+        }
+        if self.car is not None:
+            out["model"] = self.car.to_dict()
+        if self.road is not None:
+            out["road"] = self.road.to_dict()
+        if series:
+            out["t"] = self.t.tolist()
+            out["signals"] = {k: v.tolist() for k, v in self.signals.items()}
+        return out
+
+
+def _validate(tau: float, duration: float, dt: float | None) -> tuple[float, float]:
+    tau = float(tau)
+    duration = float(duration)
+    if not (math.isfinite(tau) and tau >= 0):
+        raise ValueError(f"tau must be finite and >= 0 [s], got {tau!r}")
+    if not (math.isfinite(duration) and duration > 0):
+        raise ValueError(f"duration must be finite and > 0 [s], got {duration!r}")
+    if dt is not None and not (math.isfinite(dt) and dt > 0):
+        raise ValueError(f"dt must be finite and > 0 [s], got {dt!r}")
+    return tau, duration
+
+
+def _result(car, road, tau, duration, traj, output_series) -> SimulationResult:
+    names = INDEX_NAMES
+    rms_v = traj.rms
+    static = car.static_tire_load
+    if output_series:
+        idx = traj.uniform[traj.uniform <= traj.steps]
+        t = traj.t[idx]
+        x = traj.x[idx]
+        y = traj.y[idx]
+        signals = {name: y[:, k].copy() for k, name in enumerate(names)}
+        signals["road_displacement"] = (
+            np.asarray(road.displacement(t), dtype=float) if road is not None else 0 * t
+        )
+        for k, name in enumerate(QUARTER_CAR_STATES):
+            signals[name] = x[:, k].copy()
+    else:
+        t, signals = np.zeros(0), {}
+    return SimulationResult(
+        t=t,
+        signals=signals,
+        rms={name: float(rms_v[k]) for k, name in enumerate(names)},
+        peak={name: float(traj.peak[k]) for k, name in enumerate(names)},
+        tire_load_ratio=float(rms_v[2]) / static,
+        tire_load_peak_ratio=float(traj.peak[2]) / static,
+        diverged=traj.diverged,
+        diverged_at=traj.diverged_at,
+        dt=traj.h,
+        tau=tau,
+        duration=duration,
+        car=car,
+        road=road,
+        steps=traj.steps,
+    )
+
+
+def simulate(
+    car: QuarterCar,
+    tau: float,
+    road: Road,
+    duration: float,
+    dt: float | None = None,
+    *,
+    history: Sequence[float] | None = None,
+    output_series: bool = True,
+    state_bound: float = DEFAULT_STATE_BOUND,
+    force_law: ForceLaw | None = None,
+    method: Method = "compiled",
+) -> SimulationResult:
+    """Simulate the delayed quarter car, eq. (1) of [1]_, over ``road`` for ``duration``.
+
+    Parameters
+    ----------
+    car : QuarterCar
+        Parameters [SI].
+    tau : float
+        Damper force delay [s], >= 0.
+    road : Road
+        Road input (e.g. :class:`~delaysusp.roads.SpeedBump`).
+    duration : float
+        Simulated time [s], > 0.
+    dt : float, optional
+        Step [s]; default from the fastest mode and ``tau``
+        (:func:`~delaysusp.integrate.default_step`).
+    history : array_like of 4 floats, optional
+        Constant past state ``(z1, z2, z1', z2')`` for ``t <= 0`` [m, m, m/s, m/s]; zero by default.
+    output_series : bool
+        Keep the sampled signals (``False``: indices only, less memory).
+    state_bound : float
+        Divergence threshold on any state [m or m/s].
+    force_law : ForceLaw, optional
+        A nonlinear delayed force added to the linear model (semi-active control laws).
+    method : {"compiled", "reference"}
+        numba kernel (default) or the plain-numpy reference path.
+
+    Returns
+    -------
+    SimulationResult
+    """
+    tau, duration = _validate(tau, duration, dt)
+    dde = quarter_car_dde(car)
+    if dt is None:
+        dt = default_step(dde, tau, road.max_frequency, duration)
+    traj = integrate_dde(
+        dde,
+        tau,
+        road.displacement,
+        duration,
+        dt,
+        breakpoints=road.breakpoints(duration),
+        history=history,
+        force_law=force_law,
+        state_bound=state_bound,
+        store=output_series,
+        method=method,
+    )
+    return _result(car, road, tau, duration, traj, output_series)
+
+
+@dataclass(frozen=True, eq=False)
+class BatchResult:
+    """Indices of many simulations, as arrays over the batch.
+
+    Attributes
+    ----------
+    cars : list of QuarterCar
+    tau : ndarray
+        Delays [s].
+    rms, peak : dict of str -> ndarray
+        Per index, one value per case.
+    tire_load_ratio : ndarray
+    diverged : ndarray of bool
+    diverged_at : ndarray
+        [s], NaN where the run did not diverge.
+    dt : float
+        Common step [s].
+    results : list of SimulationResult or None
+        With series, when ``output_series`` was asked for.
+    """
+
+    cars: list[QuarterCar]
+    tau: np.ndarray
+    rms: dict[str, np.ndarray]
+    peak: dict[str, np.ndarray]
+    tire_load_ratio: np.ndarray
+    diverged: np.ndarray
+    diverged_at: np.ndarray
+    dt: float
+    duration: float
+    results: list[SimulationResult] | None = field(default=None, repr=False)
+
+    def __len__(self) -> int:
+        return self.tau.size
+
+    def to_dict(self) -> dict:
+        """JSON-ready: one list per quantity (null where not diverged)."""
+        return {
+            "n": len(self),
+            "dt_s": self.dt,
+            "duration_s": self.duration,
+            "tau_s": self.tau.tolist(),
+            "adjustable_damping": [c.adjustable_damping for c in self.cars],
+            "rms": {k: v.tolist() for k, v in self.rms.items()},
+            "peak": {k: v.tolist() for k, v in self.peak.items()},
+            "tire_load_ratio": self.tire_load_ratio.tolist(),
+            "diverged": self.diverged.tolist(),
+            "diverged_at": [None if np.isnan(v) else float(v) for v in self.diverged_at],
+        }
+
+
+def simulate_batch(
+    cars: QuarterCar | Sequence[QuarterCar],
+    taus: float | Sequence[float],
+    road: Road,
+    duration: float,
+    dt: float | None = None,
+    *,
+    history: Sequence[float] | None = None,
+    output_series: bool = False,
+    state_bound: float = DEFAULT_STATE_BOUND,
+    workers: int | None = None,
+    chunk: int = 64,
+    quiet: bool = True,
+) -> BatchResult:
+    """Many simulations over one road, spread over all CPU cores.
+
+    ``cars`` and ``taus`` broadcast against each other (one car and many
+    delays, many cars and one delay, or two equal-length lists; build cars
+    with e.g. ``[car.with_adjustable_damping(c) for c in crs]`` or
+    ``dataclasses.replace``). All cases share one step (the smallest default
+    of the batch, or ``dt``) so the node grid and road samples are computed
+    once per delay.
+
+    Parameters
+    ----------
+    cars : QuarterCar or sequence of QuarterCar
+    taus : float or sequence of float
+        Delays [s].
+    road : Road
+    duration : float
+        [s].
+    dt : float, optional
+        Common step [s].
+    history, state_bound
+        As in :func:`simulate`.
+    output_series : bool
+        Keep every case's series in ``results`` (memory grows with steps x cases).
+    workers : int, optional
+        Threads (default: ``os.cpu_count()``).
+    chunk : int
+        Cases per task.
+    quiet : bool
+        No progress bar on stderr.
+
+    Returns
+    -------
+    BatchResult
+    """
+    car_list = [cars] if isinstance(cars, QuarterCar) else list(cars)
+    tau_arr = np.atleast_1d(np.asarray(taus, dtype=float))
+    if len(car_list) == 0 or tau_arr.size == 0:
+        raise ValueError("empty batch")
+    size = max(len(car_list), tau_arr.size)
+    if len(car_list) not in (1, size) or tau_arr.size not in (1, size):
+        raise ValueError("cars and taus must have equal lengths or length 1")
+    car_list = car_list * size if len(car_list) == 1 else car_list
+    tau_arr = np.broadcast_to(tau_arr, (size,)).copy()
+    for tau in tau_arr:
+        _validate(tau, duration, dt)
+    duration = float(duration)
+    dde_cache: dict[QuarterCar, object] = {}
+
+    def dde_of(car):
+        d = dde_cache.get(car)
+        if d is None:
+            d = dde_cache[car] = quarter_car_dde(car)
+        return d
+
+    if dt is None:
+        steps = {}
+        for car, tau in zip(car_list, tau_arr, strict=True):
+            key = (car, float(tau))
+            if key not in steps:
+                steps[key] = default_step(
+                    dde_of(car), float(tau), road.max_frequency, duration
+                )
+        dt = min(steps.values())
+    dt = float(dt)
+    bps = road.breakpoints(duration)
+    grids: dict[float, tuple] = {}
+
+    def grid_of(tau: float):
+        g = grids.get(tau)
+        if g is None:
+            g = grids[tau] = prepare_grid(road.displacement, 1, duration, dt, tau, bps)
+        return g
+
+    rms = {k: np.zeros(size) for k in INDEX_NAMES}
+    peak = {k: np.zeros(size) for k in INDEX_NAMES}
+    ratio = np.zeros(size)
+    diverged = np.zeros(size, dtype=bool)
+    diverged_at = np.full(size, np.nan)
+    results: list[SimulationResult | None] = [None] * size
+
+    def work(lo: int, hi: int) -> int:
+        for i in range(lo, hi):
+            car, tau = car_list[i], float(tau_arr[i])
+            traj = integrate_dde(
+                dde_of(car),
+                tau,
+                road.displacement,
+                duration,
+                dt,
+                history=history,
+                state_bound=state_bound,
+                store=output_series,
+                grid=grid_of(tau),
+            )
+            r = traj.rms
+            for k, name in enumerate(INDEX_NAMES):
+                rms[name][i] = r[k]
+                peak[name][i] = traj.peak[k]
+            ratio[i] = r[2] / car.static_tire_load
+            diverged[i] = traj.diverged
+            if traj.diverged:
+                diverged_at[i] = traj.diverged_at
+            if output_series:
+                results[i] = _result(car, road, tau, duration, traj, True)
+        return hi - lo
+
+    from .progress import progress
+
+    bounds = [(lo, min(lo + chunk, size)) for lo in range(0, size, chunk)]
+    nworkers = workers or os.cpu_count() or 1
+    if nworkers == 1 or len(bounds) == 1:
+        for lo, hi in progress(bounds, total=len(bounds), desc="simulate", quiet=quiet):
+            work(lo, hi)
+    else:
+        with ThreadPoolExecutor(max_workers=nworkers) as pool:
+            futures = [pool.submit(work, lo, hi) for lo, hi in bounds]
+            for fut in progress(futures, total=len(futures), desc="simulate", quiet=quiet):
+                fut.result()
+    return BatchResult(
+        cars=car_list,
+        tau=tau_arr,
+        rms=rms,
+        peak=peak,
+        tire_load_ratio=ratio,
+        diverged=diverged,
+        diverged_at=diverged_at,
+        dt=dt,
+        duration=duration,
+        results=results if output_series else None,
+    )
