@@ -255,8 +255,9 @@ def integrate_kernel(
             return i, True
         # outputs: Simpson on [t0, t0 + h] with the Hermite midpoint
         _hermite(t0, h, X, Fs, Fe, i, t0 + 0.5 * h, xm)
-        if overlap:
+        if overlap:  # delayed values from the converged interpolant of this step
             _delayed(t0 + 0.5 * h - tau, t, X, Fs, Fe, i, jstart, phi, xd2)
+            _delayed(t0 + h - tau, t, X, Fs, Fe, i, jstart, phi, xd4)
         elif not delay:
             for k in range(n):
                 xd2[k] = xm[k]

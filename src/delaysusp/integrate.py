@@ -65,6 +65,8 @@ __all__ = [
 
 #: Largest |state| [SI] before a run counts as diverged (far from overflow, beyond any car).
 DEFAULT_STATE_BOUND = 1.0e3
+#: Largest allowed ``state_bound``: squares of outputs stay far from overflow.
+MAX_STATE_BOUND = 1.0e100
 #: Delay-propagated copies of each breakpoint that become step boundaries.
 PROPAGATION_LEVELS = 5
 #: RK4 phase error allowed over the whole run by :func:`default_step` [rad].
@@ -287,7 +289,7 @@ def integrate_dde(
     force_law : ForceLaw, optional
         Nonlinear delayed force added to the linear right-hand side.
     state_bound : float
-        Divergence threshold on ``|x_k|`` [SI].
+        Divergence threshold on ``|x_k|`` [SI], at most ``MAX_STATE_BOUND``.
     store : bool
         Keep outputs at every node (``Trajectory.y``); indices are always computed.
     method : {"compiled", "reference"}
@@ -306,6 +308,8 @@ def integrate_dde(
         raise ValueError(f"duration must be finite and > 0, got {duration!r}")
     if not (math.isfinite(dt) and dt > 0):
         raise ValueError(f"dt must be finite and > 0, got {dt!r}")
+    if not (0 < state_bound <= MAX_STATE_BOUND):
+        raise ValueError(f"state_bound must be in (0, {MAX_STATE_BOUND:g}], got {state_bound!r}")
     n, m, p = dde.order, dde.E.shape[1], dde.C.shape[0]
     if grid is None:
         grid = prepare_grid(forcing, m, duration, dt, tau, breakpoints)
