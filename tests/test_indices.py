@@ -46,5 +46,6 @@ def test_kernel_indices_equal_series_indices():
     assert r.tire_load_peak_ratio == pytest.approx(r.peak["tire_load"] / car.static_tire_load)
     # tire load is k1 (z1 - q), travel z2 - z1 (section 4 of the paper)
     s = r.signals
-    np.testing.assert_allclose(s["tire_load"], car.tire_stiffness * (s["z1"] - s["road_displacement"]))
+    load = car.tire_stiffness * (s["z1"] - s["road_displacement"])
+    np.testing.assert_allclose(s["tire_load"], load)
     np.testing.assert_allclose(s["suspension_travel"], s["z2"] - s["z1"])

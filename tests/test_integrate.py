@@ -42,9 +42,7 @@ def test_fourth_order_convergence(tau):
     """Error at T shrinks ~16x per halving of the step (tau not a multiple of h)."""
     errors = []
     for dt in (0.04, 0.02, 0.01):
-        tr = integrate_dde(
-            OSC, tau, _forcing(tau), 4.0, dt, breakpoints=[tau], history=PHI
-        )
+        tr = integrate_dde(OSC, tau, _forcing(tau), 4.0, dt, breakpoints=[tau], history=PHI)
         errors.append(np.max(np.abs(tr.x[-1] - _exact(4.0))))
     ratios = np.array(errors[:-1]) / np.array(errors[1:])
     assert np.all((ratios > 13) & (ratios < 19)), ratios
@@ -178,7 +176,12 @@ def test_divergence_stops_cleanly_without_warnings():
         warnings.simplefilter("error")
         for bound in (1e3, 1e100):
             tr = integrate_dde(
-                dde, 0.04, road.displacement, 400.0, 2e-3, breakpoints=[0.25, 0.358],
+                dde,
+                0.04,
+                road.displacement,
+                400.0,
+                2e-3,
+                breakpoints=[0.25, 0.358],
                 state_bound=bound,
             )
             assert tr.diverged and 0 < tr.diverged_at < 400.0

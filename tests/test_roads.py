@@ -90,7 +90,8 @@ def test_profile_from_csv(tmp_path):
     path = tmp_path / "p.csv"
     d = np.linspace(10, 20, 41)
     h = 0.02 * np.cos(d)
-    path.write_text("distance_m,height_m\n" + "".join(f"{a},{b}\n" for a, b in zip(d, h)))
+    rows = "".join(f"{a},{b}\n" for a, b in zip(d, h, strict=True))
+    path.write_text("distance_m,height_m\n" + rows)
     road = ProfileRoad.from_csv(path, speed=5.0, start=1.0)
     assert road.duration == pytest.approx(2.0)
     # sample points are reproduced (shifted to start at 0)

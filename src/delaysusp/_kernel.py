@@ -139,8 +139,30 @@ def _delayed(s, t, X, Fs, Fe, icur, j, phi, out):
 
 @njit(cache=True, nogil=True)
 def integrate_kernel(
-    A, B, E, C, Cd, D, bf, df, law, params, tau, t, ws, wm, we, phi, bound, X, Fs, Fe, Y, store,
-    sumsq, peak,
+    A,
+    B,
+    E,
+    C,
+    Cd,
+    D,
+    bf,
+    df,
+    law,
+    params,
+    tau,
+    t,
+    ws,
+    wm,
+    we,
+    phi,
+    bound,
+    X,
+    Fs,
+    Fe,
+    Y,
+    store,
+    sumsq,
+    peak,
 ):
     """RK4 over the node grid ``t``; see :func:`delaysusp.integrate.integrate_dde`.
 

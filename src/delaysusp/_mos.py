@@ -123,9 +123,7 @@ def method_of_steps(
             y = C @ x + Cd @ xd + D @ ww
             return np.concatenate([dx, y * y])
 
-        res = solve_ivp(
-            rhs, (a, b), x0, method="DOP853", rtol=rtol, atol=atol, dense_output=True
-        )
+        res = solve_ivp(rhs, (a, b), x0, method="DOP853", rtol=rtol, atol=atol, dense_output=True)
         if not res.success:  # pragma: no cover - reference solver failure
             raise RuntimeError(res.message)
         sol.starts.append(a)

@@ -52,7 +52,7 @@ def peak(y) -> float:
 
 
 def tire_load_ratio(dynamic_load, static_load: float) -> float:
-    """Road holding: dynamic tire load [N] (RMS or peak) over the static load ``(m1 + m2) g`` [N]."""
+    """Road holding: dynamic tire load [N] (RMS or peak) over the static ``(m1 + m2) g`` [N]."""
     if static_load <= 0:
         raise ValueError("static load must be > 0")
     return float(dynamic_load) / float(static_load)

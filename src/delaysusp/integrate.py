@@ -82,7 +82,7 @@ _LAW_CODES = {"none": 0, "clipped_linear": 1, "semiactive": 2}
 
 @dataclass(frozen=True, eq=False)
 class ForceLaw:
-    """A delayed actuator force ``F`` entering ``x'`` through ``b_force`` and ``y`` through ``d_force``.
+    """A delayed actuator force ``F``: enters ``x'`` through ``b_force``, ``y`` through ``d_force``.
 
     Parameters
     ----------

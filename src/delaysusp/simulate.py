@@ -375,9 +375,7 @@ def simulate_batch(
         for car, tau in zip(car_list, tau_arr, strict=True):
             key = (car, float(tau))
             if key not in steps:
-                steps[key] = default_step(
-                    dde_of(car), float(tau), road.max_frequency, duration
-                )
+                steps[key] = default_step(dde_of(car), float(tau), road.max_frequency, duration)
         dt = min(steps.values())
     dt = float(dt)
     bps = road.breakpoints(duration)

@@ -150,12 +150,14 @@ def _parse_taus(text) -> list[float]:
     conv = number(minimum=0, unit="s")
     taus = [conv(s) for s in items]
     if not taus:
-        raise argparse.ArgumentTypeError("no delay given; allowed: numbers >= 0 [s], comma-separated")
+        raise argparse.ArgumentTypeError(
+            "no delay given; allowed: numbers >= 0 [s], comma-separated"
+        )
     return taus
 
 
 def add_simulation_options(parser: argparse.ArgumentParser, *, tau_list: bool = True) -> None:
-    """``--tau`` (a comma-separated list when ``tau_list``), ``--duration``, ``--dt``, ``--state-bound``."""
+    """``--tau`` (a list when ``tau_list``), ``--duration``, ``--dt``, ``--state-bound``."""
     g = parser.add_argument_group("simulation")
     g.add_argument(
         "--tau",
@@ -224,7 +226,9 @@ def configure(parser: argparse.ArgumentParser) -> None:
     add_model_options(parser)
     add_road_options(parser)
     add_simulation_options(parser)
-    parser.add_argument("--out", metavar="SERIES.csv", help="write the series (unit-bearing headers)")
+    parser.add_argument(
+        "--out", metavar="SERIES.csv", help="write the series (unit-bearing headers)"
+    )
     parser.add_argument("--plot", metavar="FIG.png", help="figure of the three signals vs time")
     add_output_options(parser, progress=True)
 
@@ -287,8 +291,7 @@ def format_summary(results: list[SimulationResult]) -> str:
     lines.append("")
     lines.append(
         "  RMS over the window sqrt((1/T) int y^2 dt); tire load is dynamic, k1 (z1 - q); "
-        "peak tire load / static: "
-        + ", ".join(f"{r.tire_load_peak_ratio:.3g}" for r in results)
+        "peak tire load / static: " + ", ".join(f"{r.tire_load_peak_ratio:.3g}" for r in results)
     )
     return "\n".join(lines)
 
