@@ -83,7 +83,7 @@ def test_batch_equals_single_runs_and_threads_agree():
     b1 = simulate_batch(cars, taus, road, 2.0, workers=1)
     assert b.results is None
     for i, (car, tau) in enumerate(zip(cars, taus, strict=True)):
-        r = simulate(car, tau, road, 2.0, dt=b.dt, output_series=False)
+        r = simulate(car, tau, road, 2.0, dt=b.dt[i], output_series=False)
         assert r.t.size == 0 and r.signals == {}
         for k in INDEX_NAMES:
             assert b.rms[k][i] == pytest.approx(r.rms[k], rel=1e-12)

@@ -267,7 +267,7 @@ class BatchResult:
     diverged_at : ndarray
         [s], NaN where the run did not diverge.
     dt : float
-        Common step [s].
+        Step used per case [s] (one per delay).
     results : list of SimulationResult or None
         With series, when ``output_series`` was asked for.
     """
@@ -279,7 +279,7 @@ class BatchResult:
     tire_load_ratio: np.ndarray
     diverged: np.ndarray
     diverged_at: np.ndarray
-    dt: float
+    dt: np.ndarray
     duration: float
     results: list[SimulationResult] | None = field(default=None, repr=False)
 
@@ -290,7 +290,7 @@ class BatchResult:
         """JSON-ready: one list per quantity (null where not diverged)."""
         return {
             "n": len(self),
-            "dt_s": self.dt,
+            "dt_s": self.dt.tolist(),
             "duration_s": self.duration,
             "tau_s": self.tau.tolist(),
             "adjustable_damping": [c.adjustable_damping for c in self.cars],
@@ -321,8 +321,8 @@ def simulate_batch(
     ``cars`` and ``taus`` broadcast against each other (one car and many
     delays, many cars and one delay, or two equal-length lists; build cars
     with e.g. ``[car.with_adjustable_damping(c) for c in crs]`` or
-    ``dataclasses.replace``). All cases share one step (the smallest default
-    of the batch, or ``dt``) so the node grid and road samples are computed
+    ``dataclasses.replace``). Cases with the same delay share one step (the smallest
+    default of their cars, or ``dt``) so the node grid and road samples are computed
     once per delay.
 
     Parameters
@@ -334,7 +334,7 @@ def simulate_batch(
     duration : float
         [s].
     dt : float, optional
-        Common step [s].
+        Step for every case [s] (default: per delay, see above).
     history, state_bound
         As in :func:`simulate`.
     output_series : bool
@@ -370,21 +370,21 @@ def simulate_batch(
             d = dde_cache[car] = quarter_car_dde(car)
         return d
 
-    if dt is None:
-        steps = {}
-        for car, tau in zip(car_list, tau_arr, strict=True):
-            key = (car, float(tau))
-            if key not in steps:
-                steps[key] = default_step(dde_of(car), float(tau), road.max_frequency, duration)
-        dt = min(steps.values())
-    dt = float(dt)
+    # one step per delay (the smallest default over its cars): grid and road samples are shared
+    dt_of: dict[float, float] = {}
+    for car, tau in zip(car_list, tau_arr, strict=True):
+        if dt is not None:
+            h = float(dt)
+        else:
+            h = default_step(dde_of(car), float(tau), road.max_frequency, duration)
+        dt_of[float(tau)] = min(h, dt_of.get(float(tau), math.inf))
     bps = road.breakpoints(duration)
     grids: dict[float, tuple] = {}
 
     def grid_of(tau: float):
         g = grids.get(tau)
         if g is None:
-            g = grids[tau] = prepare_grid(road.displacement, 1, duration, dt, tau, bps)
+            g = grids[tau] = prepare_grid(road.displacement, 1, duration, dt_of[tau], tau, bps)
         return g
 
     rms = {k: np.zeros(size) for k in INDEX_NAMES}
@@ -402,7 +402,7 @@ def simulate_batch(
                 tau,
                 road.displacement,
                 duration,
-                dt,
+                dt_of[tau],
                 history=history,
                 state_bound=state_bound,
                 store=output_series,
@@ -440,7 +440,7 @@ def simulate_batch(
         tire_load_ratio=ratio,
         diverged=diverged,
         diverged_at=diverged_at,
-        dt=dt,
+        dt=np.array([dt_of[float(tau)] for tau in tau_arr]),
         duration=duration,
         results=results if output_series else None,
     )
