@@ -45,3 +45,39 @@ def test_static_limits():
     fr = quarter_car_frequency_response(PAPER_TABLE2, 0.1, [0.0])
     for name in ("body_acceleration", "suspension_travel", "tire_load"):
         assert abs(fr.responses[name][0]) < 1e-9
+
+
+@pytest.mark.parametrize("f", [1.2, 5.0, 14.0])
+def test_matches_steady_state_of_a_long_simulation(f):
+    """|H(i w)| and phase vs a least-squares sine fit of a simulated steady state (stable case)."""
+    from delaysusp.roads import SineRoad
+    from delaysusp.simulate import simulate
+
+    car = PAPER_TABLE2.with_adjustable_damping(1300.0)
+    tau, amplitude = 0.02, 0.01
+    sim = simulate(car, tau, SineRoad(amplitude, f, 0.0), 40.0)
+    keep = sim.t > 30.0  # slowest mode decays like exp(-0.27 t) here
+    t = sim.t[keep]
+    basis = np.column_stack([np.cos(2 * np.pi * f * t), np.sin(2 * np.pi * f * t)])
+    fr = quarter_car_frequency_response(car, tau, [f])
+    for name in ("body_acceleration", "suspension_travel", "tire_load"):
+        (a, b), *_ = np.linalg.lstsq(basis, sim.signals[name][keep], rcond=None)
+        # y = Re(H A e^{i w t}) for q = A sin(w t) = Re(-i A e^{i w t})
+        expected = fr.responses[name][0] * (-1j) * amplitude
+        assert complex(a, -b) == pytest.approx(expected, rel=2e-3, abs=1e-9)
+
+
+def test_weighted_comfort_from_simulation_and_from_response_agree():
+    """ISO 2631 a_w of a simulated sine response == |W_k(f)| |H(f)| A / sqrt(2)."""
+    from delaysusp.comfort import weighted_rms, wk_weighting
+    from delaysusp.roads import SineRoad
+    from delaysusp.simulate import simulate
+
+    car = PAPER_TABLE2
+    f, amplitude, tau = 4.0, 0.005, 0.3
+    sim = simulate(car, tau, SineRoad(amplitude, f, 0.0), 60.0)
+    h = quarter_car_frequency_response(car, tau, [f]).responses["body_acceleration"][0]
+    expected = abs(wk_weighting(f) * h) * amplitude / np.sqrt(2)
+    assert weighted_rms(sim.signals["body_acceleration"], sim.dt) == pytest.approx(
+        expected, rel=0.02
+    )

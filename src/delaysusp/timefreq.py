@@ -14,7 +14,7 @@ wavelet transform uses PyWavelets' complex Morlet wavelet.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Literal
 
 import numpy as np
@@ -63,6 +63,9 @@ class Spectrogram:
     window: str = ""
     segment_length: int = 0
     hop: int = 0
+    #: Slices whose window lies wholly inside the record (``slice``); edge slices see
+    #: the record's abrupt start or end as a broadband step, so figures skip them.
+    interior: slice = field(default_factory=lambda: slice(None))
 
     @property
     def psd(self) -> np.ndarray:
@@ -110,6 +113,8 @@ class BandPower:
     energy: np.ndarray
     share: np.ndarray
     total_energy: float
+    #: Slices wholly inside the record (see :attr:`Spectrogram.interior`).
+    interior: slice = field(default_factory=lambda: slice(None))
 
     def to_dict(self) -> dict:
         return {
@@ -203,6 +208,8 @@ def spectrogram(
     # sum_q w_q |S_qp|^2 = mfft * sum_k |x_k w_{k-p hop}|^2; summed over p: mfft c sum |x|^2.
     energy = weight[:, None] * np.abs(S) ** 2 / (mfft * c * fs)
     times = sft.t(x.size)
+    first = sft.lower_border_end[1] - sft.p_min
+    last = sft.upper_border_begin(x.size)[1] - sft.p_min
     return Spectrogram(
         times=times,
         frequencies=sft.f,
@@ -214,6 +221,7 @@ def spectrogram(
         window=window,
         segment_length=nperseg,
         hop=hop,
+        interior=slice(first, max(last, first + 1)),
     )
 
 
@@ -321,4 +329,5 @@ def band_power(spec: Spectrogram, bands: list[tuple[float, float]]) -> BandPower
         energy=energy_arr,
         share=share,
         total_energy=total,
+        interior=spec.interior,
     )

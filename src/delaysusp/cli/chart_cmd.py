@@ -71,17 +71,14 @@ def run(args: argparse.Namespace) -> int:
         except OSError as exc:
             raise CliError(f"cannot write {args.csv}: {exc}") from None
     if args.out:
-        import matplotlib.pyplot as plt
-
+        from ..plotting import save_figure
         from ..plotting.chart import plot_stability_chart
 
         fig, _ = plot_stability_chart(chart)
         try:
-            fig.savefig(args.out, dpi=130, bbox_inches="tight")
+            save_figure(fig, args.out)
         except (OSError, ValueError) as exc:
             raise CliError(f"cannot write {args.out}: {exc}") from None
-        finally:
-            plt.close(fig)
     for c in chart.spot_check_mismatches:
         print(
             f"delaysusp chart: warning: spot check at ({c.x:g}, {c.y:g}): analytic "

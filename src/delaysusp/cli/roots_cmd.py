@@ -131,14 +131,12 @@ def _run_locus(args, car) -> int:
 
 
 def _save(fig, path: str) -> None:
-    import matplotlib.pyplot as plt
+    from ..plotting import save_figure
 
     try:
-        fig.savefig(path, dpi=120, bbox_inches="tight")
+        save_figure(fig, path, dpi=120)
     except (OSError, ValueError) as exc:
         raise CliError(f"cannot write {path}: {exc}") from None
-    finally:
-        plt.close(fig)
 
 
 def run(args: argparse.Namespace) -> int:

@@ -59,17 +59,18 @@ def plot_spectrograms(
     )
     for r, name in enumerate(signals):
         specs = [grid[(name, tau)] for tau in taus]
-        top = max(float(np.max(s.psd_db())) for s in specs)
+        top = max(float(np.max(s.psd_db()[:, s.interior])) for s in specs)
         vmin = top - dynamic_range_db
         mesh = None
         for c, (tau, spec) in enumerate(zip(taus, specs, strict=True)):
             ax = axes[r, c]
             f_top = fmax or float(spec.frequencies[-1])
             keep = spec.frequencies <= f_top
+            cols = spec.interior  # edge slices see the record's ends as broadband steps
             mesh = ax.pcolormesh(
-                spec.times,
+                spec.times[cols],
                 spec.frequencies[keep],
-                spec.psd_db()[keep],
+                spec.psd_db()[keep][:, cols],
                 shading="nearest",
                 vmin=vmin,
                 vmax=top,
@@ -89,7 +90,7 @@ def plot_spectrograms(
 
 
 def plot_band_power(results: dict[float, BandPower], *, signal: str = ""):
-    """Band power [unit²] over time, one panel per delay, log scale."""
+    """Band power over time [unit^2 of the signal], one panel per delay, log scale."""
     taus = sorted(results)
     fig, axes = plt.subplots(
         1,
@@ -99,18 +100,22 @@ def plot_band_power(results: dict[float, BandPower], *, signal: str = ""):
         sharey=True,
         constrained_layout=True,
     )
+    label, unit = SIGNAL_LABELS.get(signal, (signal, "unit²/Hz"))
     for ax, tau in zip(axes[0], taus, strict=True):
         bp = results[tau]
-        floor = max(float(np.max(bp.power)) * 1e-12, 1e-300)
+        cols = bp.interior
+        floor = max(float(np.max(bp.power[:, cols])) * 1e-12, 1e-300)
         for (lo, hi), p, share in zip(bp.bands, bp.power, bp.share, strict=True):
             ax.semilogy(
-                bp.times, np.maximum(p, floor), label=f"{lo:g}-{hi:g} Hz ({100 * share:.1f} %)"
+                bp.times[cols],
+                np.maximum(p[cols], floor),
+                label=f"{lo:g}-{hi:g} Hz ({100 * share:.1f} %)",
             )
-        ax.set_title(f"{SIGNAL_LABELS.get(signal, (signal,))[0]}, τ = {tau:g} s", fontsize=9)
+        ax.set_title(f"{label}, τ = {tau:g} s", fontsize=9)
         ax.set_xlabel("time [s]")
         ax.legend(fontsize=7)
         ax.grid(True, which="both", alpha=0.3)
-    axes[0, 0].set_ylabel("band power [unit²]")
+    axes[0, 0].set_ylabel(f"band power [{unit.removesuffix('/Hz')}]")
     return fig, axes
 
 

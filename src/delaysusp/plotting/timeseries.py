@@ -59,11 +59,7 @@ def plot_time_series(results: Sequence, labels: Sequence[str] | None = None, tit
 
 def save_time_series(path: str | Path, results: Sequence, **kwargs) -> Path:
     """Draw :func:`plot_time_series` and write it atomically to ``path`` (PNG, SVG, PDF)."""
-    from ..fileio import atomic_write
+    from . import save_figure
 
-    path = Path(path)
     fig, _ = plot_time_series(results, **kwargs)
-    fmt = path.suffix.lstrip(".").lower() or "png"
-    with atomic_write(path, "wb") as fh:
-        fig.savefig(fh, format=fmt, dpi=120)
-    return path
+    return save_figure(fig, path, dpi=120)
