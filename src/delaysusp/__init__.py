@@ -4,34 +4,47 @@ Reference model: Wang C., Luo X., Zhang Y., "Time-Frequency Stability Analysis
 of Semi-Active Suspension System", Automotive Engineer 2023(8): 21-29.
 """
 
-from .model import PAPER_TABLE2, LinearDDE, QuarterCar, quarter_car_dde
-from .quasipoly import QuasiPolynomial, quarter_car_quasi_polynomial, quasi_polynomial_from_dde
-from .routh import RouthTable, routh_table
-from .stability import (
-    Crossing,
-    GainInterval,
-    StabilityAnalysis,
-    analyze_delay_stability,
-    delay_independent_gain_intervals,
-    quarter_car_stability,
-)
+import importlib
 
 __version__ = "0.1.0"
 
-__all__ = [
-    "PAPER_TABLE2",
-    "LinearDDE",
-    "QuarterCar",
-    "quarter_car_dde",
-    "QuasiPolynomial",
-    "quarter_car_quasi_polynomial",
-    "quasi_polynomial_from_dde",
-    "RouthTable",
-    "routh_table",
-    "Crossing",
-    "GainInterval",
-    "StabilityAnalysis",
-    "analyze_delay_stability",
-    "delay_independent_gain_intervals",
-    "quarter_car_stability",
-]
+# Public names -> defining module; imported on first use (PEP 562) so that
+# `import delaysusp` and the CLI start fast.
+_EXPORTS = {
+    "PAPER_TABLE2": "model",
+    "LinearDDE": "model",
+    "QuarterCar": "model",
+    "quarter_car_dde": "model",
+    "QuasiPolynomial": "quasipoly",
+    "quarter_car_quasi_polynomial": "quasipoly",
+    "quasi_polynomial_from_dde": "quasipoly",
+    "RouthTable": "routh",
+    "routh_table": "routh",
+    "Crossing": "stability",
+    "GainInterval": "stability",
+    "StabilityAnalysis": "stability",
+    "analyze_delay_stability": "stability",
+    "delay_independent_gain_intervals": "stability",
+    "quarter_car_stability": "stability",
+    "characteristic_roots": "roots",
+    "stability_chart": "chart",
+    "simulate": "simulate",
+    "simulate_batch": "simulate",
+    "SpeedBump": "roads",
+    "ISO8608Road": "roads",
+    "frequency_response": "response",
+    "quarter_car_frequency_response": "response",
+    "spectrogram": "timefreq",
+    "band_power": "timefreq",
+    "weighted_rms": "comfort",
+}
+
+__all__ = ["__version__", *_EXPORTS]
+
+
+def __getattr__(name: str):
+    if name in _EXPORTS:
+        value = getattr(importlib.import_module(f".{_EXPORTS[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'delaysusp' has no attribute {name!r}")

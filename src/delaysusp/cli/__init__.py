@@ -2,23 +2,39 @@
 
 Each subcommand lives in its own module exposing ``NAME``, ``HELP``,
 ``configure(parser)`` and ``run(args) -> int``. The CLI only parses and
-prints; the library computes.
+prints; the library computes. Only the module of the command being run is
+imported (start-up time matters to users who call the tool in loops).
 """
 
 from __future__ import annotations
 
+import importlib
 import sys
 
-from .. import __version__
-from . import chart_cmd, response_cmd, roots_cmd, simulate_cmd, stability_cmd, timefreq_cmd
 from .common import CliError, Parser, apply_config
 
-__all__ = ["main", "COMMANDS"]
+__all__ = ["main", "COMMANDS", "command_module"]
 
-COMMANDS = [stability_cmd, roots_cmd, chart_cmd, simulate_cmd, timefreq_cmd, response_cmd]
+#: Command name -> module in this package, in the order ``--help`` lists them.
+COMMANDS = {
+    "stability": "stability_cmd",
+    "roots": "roots_cmd",
+    "chart": "chart_cmd",
+    "simulate": "simulate_cmd",
+    "timefreq": "timefreq_cmd",
+    "response": "response_cmd",
+}
 
 
-def build_parser() -> tuple[Parser, dict[str, Parser]]:
+def command_module(name: str):
+    """Import and return the module implementing command ``name``."""
+    return importlib.import_module(f"{__name__}.{COMMANDS[name]}")
+
+
+def build_parser(only: str | None = None) -> tuple[Parser, dict[str, Parser]]:
+    """The parser with every subcommand, or just ``only`` (fast start-up)."""
+    from .. import __version__
+
     parser = Parser(
         prog="delaysusp",
         description="Stability and ride of quarter-car suspensions whose damper acts with a delay.",
@@ -26,7 +42,8 @@ def build_parser() -> tuple[Parser, dict[str, Parser]]:
     parser.add_argument("--version", action="version", version=f"delaysusp {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
     subparsers = {}
-    for module in COMMANDS:
+    for name in [only] if only else COMMANDS:
+        module = command_module(name)
         p = sub.add_parser(module.NAME, help=module.HELP, description=module.HELP)
         module.configure(p)
         p.set_defaults(_run=module.run)
@@ -37,7 +54,7 @@ def build_parser() -> tuple[Parser, dict[str, Parser]]:
 def main(argv: list[str] | None = None) -> int:
     """Run the CLI; returns the exit status (2 for bad input)."""
     argv = list(sys.argv[1:] if argv is None else argv)
-    parser, subparsers = build_parser()
+    parser, subparsers = build_parser(argv[0] if argv and argv[0] in COMMANDS else None)
     try:
         if argv and argv[0] in subparsers:
             apply_config(subparsers[argv[0]], argv[1:], argv[0])
