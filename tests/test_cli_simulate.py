@@ -96,3 +96,18 @@ def test_bad_input_is_one_line_exit_2(capsys, argv, message):
     assert main(["simulate", *argv]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and message in err
+
+
+def test_json_multi_delay_keeps_public_keys_and_weighted_comfort(capsys):
+    from delaysusp.cli import main
+
+    code = main(
+        ["simulate", "--cr", "800", "--tau", "0,0.4", "--duration", "4", "--json", "--quiet"]
+    )
+    data = json.loads(capsys.readouterr().out)
+    assert code == 0
+    assert {"rms", "peak", "diverged", "diverged_at", "weighted_rms"} <= set(data)
+    assert [r["tau_s"] for r in data["runs"]] == [0.0, 0.4]
+    # W_k < 1.06 everywhere, so the weighted RMS stays below 1.06 x the plain RMS
+    for r in data["runs"]:
+        assert 0 < r["weighted_rms"]["body_acceleration"] < 1.06 * r["rms"]["body_acceleration"]

@@ -296,6 +296,16 @@ def format_summary(results: list[SimulationResult]) -> str:
     return "\n".join(lines)
 
 
+def _comfort(result: SimulationResult) -> float | None:
+    """ISO 2631-1 W_k-weighted RMS body acceleration [m/s^2]; None if diverged or too short."""
+    from ..comfort import weighted_rms
+
+    acc = result.signals.get("body_acceleration")
+    if result.diverged or acc is None or acc.size < 2:
+        return None
+    return weighted_rms(acc, result.dt)
+
+
 def run(args: argparse.Namespace) -> int:
     car = model_from_args(args)
     road = road_from_args(args)
@@ -307,7 +317,7 @@ def run(args: argparse.Namespace) -> int:
 
         dde = quarter_car_dde(car)
         dt = min(default_step(dde, t, road.max_frequency, args.duration) for t in taus)
-    keep = bool(args.out or args.plot)
+    keep = True  # series are needed for the ISO 2631 weighting; one run's series are small
     from ..progress import progress
 
     results = []
@@ -338,10 +348,12 @@ def run(args: argparse.Namespace) -> int:
         )
     if args.json:
         dicts = [r.to_dict() for r in results]
-        for d in dicts:
+        for d, r in zip(dicts, results, strict=True):
             if d["diverged_at"] is not None and not math.isfinite(d["diverged_at"]):
                 d["diverged_at"] = None
-        print_json(dicts[0] if len(dicts) == 1 else {"runs": dicts})
+            d["weighted_rms"] = {"body_acceleration": _comfort(r)}
+        # the first delay at top level (rms, peak, diverged, ...); every delay in "runs"
+        print_json(dicts[0] if len(dicts) == 1 else {**dicts[0], "runs": dicts})
     else:
         print(format_summary(results))
         for path in (args.out, args.plot):
