@@ -357,7 +357,7 @@ class PaperStudy:
     locus : RootLocus
         ``c_r = 1300``, ``tau`` in [0, 0.3] s.
     charts : dict of str to StabilityChart
-        ``"wide"`` (tau up to 1.3 s) and ``"zoom"`` (tau up to 0.06 s).
+        ``"wide"`` (tau up to 1.3 s) and ``"zoom"`` (tau up to 0.1 s).
     responses : dict of float to list of FrequencyResponse
         Exact frequency response per ``c_r`` at its paper delays.
     comfort : dict of (float, float) to dict
@@ -551,7 +551,20 @@ def run_study(
     Returns
     -------
     PaperStudy
+
+    Notes
+    -----
+    BLAS runs on one thread during the study: its eigenvalue problems are
+    small (order < 200), where extra BLAS threads only contend for the cores
+    (10-100 times slower on a busy 2-core machine).
     """
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(limits=1, user_api="blas"):
+        return _run_study(car, road, duration, on_step)
+
+
+def _run_study(car, road, duration, on_step) -> PaperStudy:
     study = PaperStudy(car=car, road=road, duration=float(duration))
     clock = time.perf_counter()
 
@@ -610,7 +623,7 @@ def run_study(
     cr_axis = Axis("cr", "adjustable_damping", 0.0, 3000.0, 151)
     study.charts["wide"] = stability_chart(cr_axis, Axis("tau", "tau", 0.0, 1.3, 521), car)
     step("chart wide")
-    study.charts["zoom"] = stability_chart(cr_axis, Axis("tau", "tau", 0.0, 0.06, 241), car)
+    study.charts["zoom"] = stability_chart(cr_axis, Axis("tau", "tau", 0.0, 0.1, 401), car)
     step("chart zoom")
 
     # 9: exact frequency response at the paper's delays
@@ -877,7 +890,7 @@ def paper_claims(study: PaperStudy) -> list[Claim]:
             "0-20 Hz power is clearly larger than the other bands",
             "0-20 Hz share of energy: "
             + ", ".join(
-                f"{100 * min(low[(n, t)] for t in TABLE4_DELAYS):.1f} %" for n in INDEX_NAMES
+                f"{100 * min(low[(n, t)] for t in TABLE4_DELAYS):.2f} %" for n in INDEX_NAMES
             )
             + " (smallest over the three delays; body acceleration, travel, tire load)",
             all(v > 0.5 for v in low.values()),

@@ -156,7 +156,7 @@ def report_blocks(study: PaperStudy, figures) -> list[Block]:
                 "describe (height and length fitted, see below); "
                 f"{holds} of {len(claims)} findings the paper states in words hold.",
                 f"Near the critical delay (Figs. 5-7) the 0-20 Hz band carries at least "
-                f"{100 * low_share:.1f} % of each signal's energy, as the paper says.",
+                f"{100 * low_share:.2f} % of each signal's energy, as the paper says.",
                 "The paper's cos θ = −0.7192 is a misprint for −0.7692 = −c2/c_r; its critical "
                 "delay is rounded down to 1 ms.",
             ]
