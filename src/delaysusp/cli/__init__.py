@@ -23,6 +23,7 @@ COMMANDS = {
     "simulate": "simulate_cmd",
     "timefreq": "timefreq_cmd",
     "response": "response_cmd",
+    "reproduce": "reproduce_cmd",
 }
 
 
