@@ -111,3 +111,13 @@ def test_json_multi_delay_keeps_public_keys_and_weighted_comfort(capsys):
     # W_k < 1.06 everywhere, so the weighted RMS stays below 1.06 x the plain RMS
     for r in data["runs"]:
         assert 0 < r["weighted_rms"]["body_acceleration"] < 1.06 * r["rms"]["body_acceleration"]
+
+
+def test_unstable_delay_is_flagged_before_it_diverges(capsys):
+    from delaysusp.cli import main
+
+    code = main(["simulate", "--cr", "1300", "--tau", "0.025,0.026", "--duration", "5", "--json"])
+    data = json.loads(capsys.readouterr().out)
+    assert code == 0
+    assert [r["stable"] for r in data["runs"]] == [True, False]
+    assert not any(r["diverged"] for r in data["runs"])

@@ -282,6 +282,8 @@ def format_summary(results: list[SimulationResult]) -> str:
     ]
     for r in results:
         status = f"DIVERGED at {r.diverged_at:.4g} s" if r.diverged else "ok"
+        if not _linearly_stable(r):
+            status += " (unstable delay: oscillation grows)"
         lines.append(
             f"  {r.tau:<8g}  {r.dt:<9.3g}  {r.rms['body_acceleration']:16.6g}"
             f"  {r.rms['suspension_travel']:14.6g}  {r.rms['tire_load']:17.6g}"
@@ -294,6 +296,14 @@ def format_summary(results: list[SimulationResult]) -> str:
         "peak tire load / static: " + ", ".join(f"{r.tire_load_peak_ratio:.3g}" for r in results)
     )
     return "\n".join(lines)
+
+
+def _linearly_stable(result: SimulationResult) -> bool:
+    """Exact verdict of the stability analysis for the run's car and delay."""
+    from ..stability import quarter_car_stability
+
+    tau = result.tau
+    return quarter_car_stability(result.car, max(tau, 1e-6)).is_stable_at(tau)
 
 
 def _comfort(result: SimulationResult) -> float | None:
@@ -352,6 +362,7 @@ def run(args: argparse.Namespace) -> int:
             if d["diverged_at"] is not None and not math.isfinite(d["diverged_at"]):
                 d["diverged_at"] = None
             d["weighted_rms"] = {"body_acceleration": _comfort(r)}
+            d["stable"] = _linearly_stable(r)  # exact analysis: a growing run need not diverge yet
         # the first delay at top level (rms, peak, diverged, ...); every delay in "runs"
         print_json(dicts[0] if len(dicts) == 1 else {**dicts[0], "runs": dicts})
     else:
