@@ -23,6 +23,18 @@ Right-hand side and force laws
     damper can only give ``c_min v``, else ``F = clip(F*, c_min v, c_max v)``;
     ``params = [c_min, c_max, g_d (n), r (n)]`` (skyhook: ``g_d`` picks
     ``c_sky z2'``; groundhook: ``-c_gnd z1'``).
+``LAW_PASSIVE = 3``
+    Delayed linear demand realised by a passive damper at the *current*
+    relative velocity: ``F* = g_d . x_d``, ``v = r . x``,
+    ``F = clip(F*, c_min v, c_max v)`` (bounds sorted by the sign of ``v``;
+    ``F = 0`` when ``v = 0``, so ``c_max = inf`` is allowed). Hence
+    ``F v >= c_min v^2 >= 0``: the damper never does positive work.
+    ``params = [c_min, c_max, g_d (n), r (n)]``.
+``LAW_ONOFF = 4``
+    On-off switching with a delayed decision: ``sigma = s . x_d``,
+    ``v_d = r . x_d``; demand ``F* = c_max v_d`` if ``sigma v_d > 0`` else
+    ``c_min v_d``; realised as in ``LAW_PASSIVE`` at the current ``v = r . x``.
+    ``params = [c_min, c_max, s (n), r (n)]`` (on-off skyhook: ``s`` picks ``z2'``).
 
 A new law adds one branch to :func:`force` and a code constant; nothing else
 in the loop changes.
@@ -36,6 +48,24 @@ from numba import njit
 LAW_NONE = 0
 LAW_CLIPPED_LINEAR = 1
 LAW_SEMIACTIVE = 2
+LAW_PASSIVE = 3
+LAW_ONOFF = 4
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _band(demand, c_min, c_max, v):
+    """``demand`` clipped to the passive band between ``c_min v`` and ``c_max v`` (0 at v = 0)."""
+    if v == 0.0:
+        return 0.0
+    lo = c_min * v
+    hi = c_max * v
+    if lo > hi:
+        lo, hi = hi, lo
+    if demand < lo:
+        return lo
+    if demand > hi:
+        return hi
+    return demand
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -68,6 +98,23 @@ def force(law, params, x, xd):
         if demand > hi:
             return hi
         return demand
+    if law == LAW_PASSIVE:
+        demand = 0.0
+        v = 0.0
+        for j in range(n):
+            demand += params[2 + j] * xd[j]
+            v += params[2 + n + j] * x[j]
+        return _band(demand, params[0], params[1], v)
+    if law == LAW_ONOFF:
+        sigma = 0.0
+        vd = 0.0
+        v = 0.0
+        for j in range(n):
+            sigma += params[2 + j] * xd[j]
+            vd += params[2 + n + j] * xd[j]
+            v += params[2 + n + j] * x[j]
+        c = params[1] if sigma * vd > 0.0 else params[0]
+        return _band(c * vd, params[0], params[1], v)
     return 0.0
 
 
@@ -294,3 +341,28 @@ def integrate_kernel(
                 Y[i, k] = ys[k]
                 Y[i + 1, k] = ye[k]
     return N, False
+
+
+@njit(cache=True, nogil=True)
+def ss_filter(ad, bd, cd, dd, u):
+    """Discrete single-input single-output state space ``x+ = Ad x + Bd u``, ``y = Cd x + Dd u``.
+
+    From rest; used for the W_k comfort filter (:func:`delaysusp.comfort.weighted_rms_fast`).
+    """
+    n = ad.shape[0]
+    x = np.zeros(n)
+    xn = np.empty(n)
+    y = np.empty(u.shape[0])
+    for k in range(u.shape[0]):
+        acc = dd * u[k]
+        for i in range(n):
+            acc += cd[i] * x[i]
+        y[k] = acc
+        for i in range(n):
+            s = bd[i] * u[k]
+            for j in range(n):
+                s += ad[i, j] * x[j]
+            xn[i] = s
+        for i in range(n):
+            x[i] = xn[i]
+    return y

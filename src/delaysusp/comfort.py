@@ -18,6 +18,7 @@ the RMS of the filtered signal (ISO 2631-1 eq. 1).
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -28,6 +29,8 @@ __all__ = [
     "wk_weighting",
     "wk_transfer_function",
     "weighted_rms",
+    "weighted_rms_fast",
+    "wk_discrete",
     "weighted_rms_from_psd",
 ]
 
@@ -85,6 +88,44 @@ def weighted_rms(acceleration, dt: float) -> float:
     num, den = wk_transfer_function()
     t = np.arange(a.size) * dt
     _, y, _ = sps.lsim((num, den), a, t)
+    return float(np.sqrt(np.mean(y**2)))
+
+
+@functools.lru_cache(maxsize=64)
+def wk_discrete(dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
+    """W_k discretised for a piecewise-linear input sampled every ``dt`` [s].
+
+    First-order-hold discretisation (exact for a piecewise-linear input, the
+    same assumption as :func:`weighted_rms`) as a state space
+    ``(Ad, Bd, Cd, Dd)``; kept in state-space form because the transfer
+    function of the 8th-order filter at fine steps loses digits in its zeros.
+    """
+    num, den = wk_transfer_function()
+    a, b, c, d = sps.tf2ss(num, den)
+    ad, bd, cd, dd, _ = sps.cont2discrete((a, b, c, d), float(dt), method="foh")
+    return (
+        np.ascontiguousarray(ad),
+        np.ascontiguousarray(bd[:, 0]),
+        np.ascontiguousarray(cd[0]),
+        float(dd[0, 0]),
+    )
+
+
+def weighted_rms_fast(acceleration, dt: float) -> float:
+    """:func:`weighted_rms` by a compiled recursive filter (same result, far faster) [m/s^2].
+
+    Uses :func:`wk_discrete`; for sweeps and optimisation loops.
+    """
+    a = np.asarray(acceleration, dtype=float)
+    if a.ndim != 1 or a.size < 2:
+        raise ValueError("acceleration must be a 1-D record of at least 2 samples")
+    if not (np.isfinite(dt) and dt > 0):
+        raise ValueError(f"dt must be > 0 [s], got {dt!r}")
+    if not np.all(np.isfinite(a)):
+        raise ValueError("acceleration record contains non-finite values")
+    from ._kernel import ss_filter
+
+    y = ss_filter(*wk_discrete(float(dt)), np.ascontiguousarray(a))
     return float(np.sqrt(np.mean(y**2)))
 
 

@@ -19,7 +19,14 @@ import numpy as np
 
 from .model import QuarterCar
 
-__all__ = ["Axis", "parse_axis", "canonical_parameter", "PARAMETER_UNITS", "PARAMETER_ALIASES"]
+__all__ = [
+    "Axis",
+    "parse_axis",
+    "canonical_parameter",
+    "PARAMETER_UNITS",
+    "PARAMETER_ALIASES",
+    "CONTROL_PARAMETER_UNITS",
+]
 
 #: Canonical parameter -> unit.
 PARAMETER_UNITS = {
@@ -42,13 +49,26 @@ PARAMETER_ALIASES = {
     "c2": "base_damping",
     "delay": "tau",
 }
+#: Control-law parameters (:mod:`delaysusp.control`), accepted with ``control=True``.
+CONTROL_PARAMETER_UNITS = {
+    "gain": "N*s/m",
+    "sky_gain": "N*s/m",
+    "ground_gain": "N*s/m",
+    "alpha": "1",
+    "c_min": "N*s/m",
+    "c_max": "N*s/m",
+}
+_CONTROL_ALIASES = {"csky": "sky_gain", "cgnd": "ground_gain", "cmin": "c_min", "cmax": "c_max"}
 _POSITIVE = {"sprung_mass", "unsprung_mass", "suspension_stiffness", "tire_stiffness"}
 _MAX_COUNT = 100_000
 assert set(PARAMETER_UNITS) == {"tau"} | {f.name for f in fields(QuarterCar)}
 
 
-def canonical_parameter(name: str) -> str:
+def canonical_parameter(name: str, *, control: bool = False) -> str:
     """Canonical parameter for a name or alias (``cr`` -> ``adjustable_damping``).
+
+    With ``control=True`` the control-law parameters of
+    :data:`CONTROL_PARAMETER_UNITS` (aliases ``csky``, ``cgnd``, ``cmin``, ``cmax``) are known too.
 
     Raises
     ------
@@ -60,7 +80,14 @@ def canonical_parameter(name: str) -> str:
         return key
     if key in PARAMETER_ALIASES:
         return PARAMETER_ALIASES[key]
-    known = ", ".join(sorted(PARAMETER_UNITS) + sorted(PARAMETER_ALIASES))
+    extra: list[str] = []
+    if control:
+        if key in CONTROL_PARAMETER_UNITS:
+            return key
+        if key in _CONTROL_ALIASES:
+            return _CONTROL_ALIASES[key]
+        extra = sorted(CONTROL_PARAMETER_UNITS) + sorted(_CONTROL_ALIASES)
+    known = ", ".join(sorted(PARAMETER_UNITS) + sorted(PARAMETER_ALIASES) + extra)
     raise ValueError(f"unknown parameter {name!r}; known: {known}")
 
 
@@ -94,7 +121,7 @@ class Axis:
     @property
     def unit(self) -> str:
         """SI unit of the parameter."""
-        return PARAMETER_UNITS[self.parameter]
+        return PARAMETER_UNITS.get(self.parameter) or CONTROL_PARAMETER_UNITS[self.parameter]
 
     @property
     def label(self) -> str:
@@ -129,8 +156,12 @@ def _number(text: str, what: str, spec: str) -> float:
     return value
 
 
-def parse_axis(spec: str) -> Axis:
+def parse_axis(spec: str, *, control: bool = False) -> Axis:
     """Parse ``NAME:START:STOP:COUNT`` into an :class:`Axis`.
+
+    ``control=True`` also accepts the control-law parameters (``gain``,
+    ``csky``, ``cgnd``, ``alpha``, ``cmin``, ``cmax``); their ranges are
+    checked by the law itself.
 
     Raises
     ------
@@ -151,7 +182,7 @@ def parse_axis(spec: str) -> Axis:
     name, start_t, stop_t, count_t = (p.strip() for p in parts)
     if not name:
         raise ValueError(f"axis {spec!r}: empty parameter name")
-    parameter = canonical_parameter(name)
+    parameter = canonical_parameter(name, control=control)
     start = _number(start_t, "START", spec)
     stop = _number(stop_t, "STOP", spec)
     try:
@@ -170,5 +201,6 @@ def parse_axis(spec: str) -> Axis:
     if parameter in _POSITIVE and low <= 0:
         raise ValueError(f"axis {spec!r}: {parameter} must be > 0 [{PARAMETER_UNITS[parameter]}]")
     if parameter not in _POSITIVE and low < 0:
-        raise ValueError(f"axis {spec!r}: {parameter} must be >= 0 [{PARAMETER_UNITS[parameter]}]")
+        unit = PARAMETER_UNITS.get(parameter) or CONTROL_PARAMETER_UNITS[parameter]
+        raise ValueError(f"axis {spec!r}: {parameter} must be >= 0 [{unit}]")
     return Axis(name=name, parameter=parameter, start=start, stop=stop, count=count)

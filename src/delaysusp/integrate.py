@@ -77,7 +77,7 @@ MAX_STEP_PHASE = 0.1
 Forcing = Callable[[np.ndarray], np.ndarray]
 Method = Literal["compiled", "reference"]
 
-_LAW_CODES = {"none": 0, "clipped_linear": 1, "semiactive": 2}
+_LAW_CODES = {"none": 0, "clipped_linear": 1, "semiactive": 2, "passive": 3, "onoff": 4}
 
 
 @dataclass(frozen=True, eq=False)
@@ -86,8 +86,8 @@ class ForceLaw:
 
     Parameters
     ----------
-    kind : {"clipped_linear", "semiactive"}
-        Law (see :mod:`delaysusp._kernel`).
+    kind : {"clipped_linear", "semiactive", "passive", "onoff"}
+        Law (see :mod:`delaysusp._kernel`; :mod:`delaysusp.control` builds them).
     params : array_like
         Parameter array of the law, e.g. ``[f_min, f_max, g_d (n), g (n)]``.
     b_force : array_like, shape (n,)
@@ -96,13 +96,13 @@ class ForceLaw:
         How ``F`` enters the outputs (zeros by default).
     """
 
-    kind: Literal["clipped_linear", "semiactive"]
+    kind: Literal["clipped_linear", "semiactive", "passive", "onoff"]
     params: np.ndarray
     b_force: np.ndarray
     d_force: np.ndarray | None = None
 
     def __post_init__(self) -> None:
-        if self.kind not in ("clipped_linear", "semiactive"):
+        if self.kind not in ("clipped_linear", "semiactive", "passive", "onoff"):
             raise ValueError(f"unknown force law {self.kind!r}")
         params = np.array(self.params, dtype=float).ravel()
         b = np.array(self.b_force, dtype=float).ravel()
@@ -408,6 +408,17 @@ class _RefSystem:
                 return float(pr[0] * v)
             lo, hi = sorted((pr[0] * v, pr[1] * v))
             return float(np.clip(demand, lo, hi))
+        if self.law in (3, 4):  # passive band at the current relative velocity
+            v = float(pr[2 + n :] @ x)
+            if self.law == 3:
+                demand = float(pr[2 : 2 + n] @ xd)
+            else:
+                vd = float(pr[2 + n :] @ xd)
+                demand = (pr[1] if float(pr[2 : 2 + n] @ xd) * vd > 0 else pr[0]) * vd
+            if v == 0.0:
+                return 0.0
+            lo, hi = sorted((pr[0] * v, pr[1] * v))
+            return float(min(max(demand, lo), hi))
         return 0.0
 
     def f(self, x, xd, w):

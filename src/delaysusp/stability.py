@@ -419,8 +419,8 @@ def zero_delay_stable_gains(p, q_unit) -> list[GainInterval]:
     for r in real_roots(_odd_part_in_u(p, q), 0.0):
         s = 1j * math.sqrt(r.x)
         qv = complex(npoly.polyval(s, q))
-        if abs(qv) == 0.0:
-            continue
+        if abs(qv) <= 1e-9 * float(npoly.polyval(abs(s), np.abs(q))):
+            continue  # Q1(i w) = 0 (e.g. skyhook at the wheel-hop zero): no gain puts a root there
         g = -(complex(npoly.polyval(s, p)) / qv).real
         if g > 0:
             boundaries.add(float(g))

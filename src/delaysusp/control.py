@@ -1,0 +1,684 @@
+"""Semi-active control laws acting through the delayed damper, and their exact stability.
+
+The paper's adjustable damper [1]_ gives ``F(t) = c_r v(t - tau)`` with the
+relative velocity ``v = z2' - z1'`` [m/s]. Here the same delayed force channel
+carries a *control law*: the controller's demand is computed from the state
+``tau`` seconds ago (sensing, computation and valve delay), and ``F`` enters
+the quarter car exactly as in eq. (1) of [1]_::
+
+    m2 z2'' = ... - F(t)          F pushes the body down ...
+    m1 z1'' = ... + F(t)          ... and the wheel up (b_force = [0, 0, 1/m1, -1/m2])
+
+so ``F v >= 0`` means the damper dissipates (it takes power ``F v`` [W] out of
+the system). The laws (gains in [N*s/m], state ``x = (z1, z2, z1', z2')``):
+
+============================  =====================================================
+law                           delayed demand ``F*(t)``
+============================  =====================================================
+:class:`ConstantDamping`      ``c_r (z2' - z1')(t - tau)`` (the paper, eq. 1)
+:class:`Skyhook`              ``c_sky z2'(t - tau)`` (ideal body-to-sky damper)
+:class:`OnOffSkyhook`         ``c_max v(t - tau)`` if ``z2' v > 0`` at ``t - tau``, else ``c_min v(t - tau)``
+:class:`Groundhook`           ``-c_gnd z1'(t - tau)`` (ideal wheel-to-ground damper)
+:class:`HybridSkyGround`      ``G [alpha z2' - (1 - alpha) z1'](t - tau)``
+============================  =====================================================
+
+Two dampers realise a demand:
+
+* ``semiactive=True`` (default for the control laws): a passive damper whose
+  force at the *current* relative velocity is confined to the band between
+  ``c_min v(t)`` and ``c_max v(t)``; the demand is clipped to it,
+  ``F = clip(F*, c_min v, c_max v)`` (``F = c_min v`` when the demand has the
+  wrong sign). Then ``F v >= c_min v^2 >= 0``: the damper never does positive
+  work, and the system is nonlinear (simulated with the same integrator,
+  kernel laws 3 and 4 of :mod:`delaysusp._kernel`).
+* ``semiactive=False``: the ideal delayed force ``F = F*`` -- the paper's
+  model. Linear laws then are a :class:`~delaysusp.model.LinearDDE` with
+  ``B = b_force g_d^T``, whose characteristic function is again
+  ``P(s) + g Q1(s) exp(-s tau)`` with ``P = det(sI - A)`` independent of the
+  gain ``g``; :func:`law_stability` and :func:`law_stability_chart` apply the
+  exact analysis of :mod:`delaysusp.stability` to it.
+
+The passive system cannot diverge: with the road flat, the energy
+``E = m2 z2'^2/2 + m1 z1'^2/2 + k2 (z2 - z1)^2/2 + k1 (z1 - q)^2/2`` [J] obeys
+``dE/dt = -c2 v^2 - F v <= 0``. Where the linear law is unstable, clipping to
+the passive band therefore bounds the growth (tests show it by simulation).
+
+References
+----------
+.. [1] Wang C., Luo X., Zhang Y. "Time-Frequency Stability Analysis of
+   Semi-Active Suspension System". Automotive Engineer 2023(8): 21-29.
+.. [2] Karnopp D., Crosby M. J., Harwood R. A. "Vibration control using
+   semi-active force generators". J. Eng. Ind. 96(2): 619-626, 1974.
+   DOI 10.1115/1.3438373 (skyhook)
+.. [3] Savaresi S. M., Poussot-Vassal C., Spelta C., Sename O., Dugard L.
+   "Semi-Active Suspension Control Design for Vehicles". Elsevier, 2010
+   (groundhook, hybrid, on-off laws).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field, fields, replace
+from typing import ClassVar, Literal
+
+import numpy as np
+
+from .integrate import ForceLaw, default_step
+from .model import LinearDDE, QuarterCar, quarter_car_dde
+from .quasipoly import QuasiPolynomial, quasi_polynomial_from_dde
+from .stability import (
+    GainInterval,
+    StabilityAnalysis,
+    analyze_delay_stability,
+    delay_independent_gain_intervals,
+)
+
+__all__ = [
+    "ControlLaw",
+    "ConstantDamping",
+    "Skyhook",
+    "OnOffSkyhook",
+    "Groundhook",
+    "HybridSkyGround",
+    "LAWS",
+    "LawName",
+    "make_law",
+    "force_vector",
+    "relative_velocity_vector",
+    "damper_force",
+    "law_stability",
+    "LawStability",
+    "law_stability_chart",
+    "LawStabilityChart",
+    "simulate_law",
+    "law_step",
+]
+
+LawName = Literal["constant", "skyhook", "onoff-skyhook", "groundhook", "hybrid"]
+
+#: Relative velocity ``v = z2' - z1'`` as a row on the state ``(z1, z2, z1', z2')``.
+_R = np.array([0.0, 0.0, -1.0, 1.0])
+
+
+def force_vector(car: QuarterCar) -> np.ndarray:
+    """How ``F`` [N] enters ``x'``: ``[0, 0, 1/m1, -1/m2]`` [1/kg] (eq. 1 of [1]_)."""
+    return np.array([0.0, 0.0, 1.0 / car.unsprung_mass, -1.0 / car.sprung_mass])
+
+
+def relative_velocity_vector() -> np.ndarray:
+    """Row ``r`` with ``v = r . x = z2' - z1'`` [m/s]."""
+    return _R.copy()
+
+
+def _output_force_vector(car: QuarterCar) -> np.ndarray:
+    """How ``F`` enters the outputs (body acceleration, travel, tire load)."""
+    return np.array([-1.0 / car.sprung_mass, 0.0, 0.0])
+
+
+def damper_force(car: QuarterCar, states: dict[str, np.ndarray], body_acceleration) -> np.ndarray:
+    """Delayed-damper force ``F`` [N] recovered from simulated signals.
+
+    ``m2 z2'' = k2 (z1 - z2) + c2 (z1' - z2') - F`` (eq. 1 of [1]_), so
+    ``F = k2 (z1 - z2) + c2 (z1' - z2') - m2 z2''``. Independent of the law
+    code (used by the tests to check passivity).
+    """
+    z1, z2 = np.asarray(states["z1"]), np.asarray(states["z2"])
+    v1, v2 = np.asarray(states["z1_dot"]), np.asarray(states["z2_dot"])
+    return (
+        car.suspension_stiffness * (z1 - z2)
+        + car.base_damping * (v1 - v2)
+        - car.sprung_mass * np.asarray(body_acceleration)
+    )
+
+
+@dataclass(frozen=True, kw_only=True)
+class ControlLaw:
+    """Base of the control laws: damper bounds and the damper kind.
+
+    Parameters
+    ----------
+    c_min, c_max : float
+        Damping band of the semi-active damper [N*s/m], ``0 <= c_min <= c_max``
+        (``c_max`` may be ``inf``).
+    semiactive : bool
+        ``True``: passive damper, force clipped to ``[c_min v, c_max v]`` at the
+        current relative velocity (nonlinear). ``False``: the ideal delayed
+        force ``F = F*`` (linear laws only; the paper's model).
+    """
+
+    c_min: float = 0.0
+    c_max: float = 3000.0
+    semiactive: bool = True
+
+    name: ClassVar[str] = "law"
+    #: Law parameters that sweeps may vary (canonical names of :mod:`delaysusp.grid`).
+    parameters: ClassVar[tuple[str, ...]] = ("c_min", "c_max")
+    linear_law: ClassVar[bool] = True
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if f.name == "semiactive":
+                if not isinstance(value, bool):
+                    raise ValueError(f"semiactive must be a bool, got {value!r}")
+                continue
+            if isinstance(value, bool) or not isinstance(value, (int, float, np.number)):
+                raise ValueError(f"{f.name} must be a number, got {value!r}")
+            value = float(value)
+            if math.isnan(value) or (math.isinf(value) and f.name != "c_max"):
+                raise ValueError(f"{f.name} must be finite, got {value!r}")
+            object.__setattr__(self, f.name, value)
+        if self.c_min < 0:
+            raise ValueError(f"c_min must be >= 0 [N*s/m], got {self.c_min!r}")
+        if self.c_max < self.c_min:
+            raise ValueError(f"c_max must be >= c_min, got [{self.c_min!r}, {self.c_max!r}]")
+        if not self.semiactive and not self.linear_law:
+            raise ValueError(f"{self.name} is switching: it needs semiactive=True")
+        self._validate()
+
+    def _validate(self) -> None:
+        """Law-specific checks (gains >= 0 etc.)."""
+
+    # -- the linear part -------------------------------------------------------
+    def demand_gains(self) -> np.ndarray:
+        """``g_d`` with ``F* = g_d . x(t - tau)`` [N*s/m on velocities]."""
+        raise NotImplementedError
+
+    @property
+    def gain(self) -> float:
+        """The scalar gain ``g`` that scales ``Q`` (``Q = g Q1``) [N*s/m]."""
+        raise NotImplementedError
+
+    def with_gain(self, gain: float) -> ControlLaw:
+        """A copy with another scalar gain [N*s/m]."""
+        raise NotImplementedError
+
+    @property
+    def is_linear(self) -> bool:
+        """True when the closed loop is a LinearDDE (ideal damper, linear law)."""
+        return self.linear_law and not self.semiactive
+
+    def ideal(self) -> ControlLaw:
+        """The same law with the ideal (unbounded, linear) delayed force."""
+        if not self.linear_law:
+            raise ValueError(f"{self.name} is switching: it has no linear (ideal) form")
+        return replace(self, semiactive=False)
+
+    def linear_dde(self, car: QuarterCar) -> LinearDDE:
+        """Closed loop of the ideal law: ``x' = A x + b_force g_d^T x(t - tau) + E q``.
+
+        ``A``, ``E``, the outputs and the names come from
+        :func:`~delaysusp.model.quarter_car_dde` (the car's own ``c_r`` is
+        replaced by the law); body acceleration gets ``-g_d^T / m2`` on the
+        delayed state.
+        """
+        if not self.linear_law:
+            raise ValueError(f"{self.name} is switching: it has no LinearDDE")
+        base = quarter_car_dde(car.with_adjustable_damping(0.0))
+        gd = self.demand_gains()
+        B = np.outer(force_vector(car), gd)
+        Cd = np.outer(_output_force_vector(car), gd)
+        return LinearDDE(
+            A=base.A,
+            B=B,
+            E=base.E,
+            C=base.C,
+            C_delayed=Cd,
+            D=base.D,
+            state_names=base.state_names,
+            input_names=base.input_names,
+            output_names=base.output_names,
+            description=f"quarter car with delayed {self.name} law",
+        )
+
+    def force_law(self, car: QuarterCar) -> ForceLaw:
+        """The delayed force for :func:`~delaysusp.integrate.integrate_dde` on the car with ``c_r = 0``.
+
+        Ideal linear laws give kernel law 1 with infinite bounds (equal to
+        :meth:`linear_dde`); semi-active ones kernel law 3 (passive band).
+        """
+        bf, df = force_vector(car), _output_force_vector(car)
+        gd = self.demand_gains()
+        if not self.semiactive:
+            params = np.r_[-np.inf, np.inf, gd, np.zeros(4)]
+            return ForceLaw("clipped_linear", params, bf, df)
+        return ForceLaw("passive", np.r_[self.c_min, self.c_max, gd, _R], bf, df)
+
+    def stiffest(self) -> ControlLaw:
+        """An ideal linear law whose modes bound this law's (for the default step)."""
+        return self.ideal()
+
+    def with_parameter(self, parameter: str, value: float) -> ControlLaw:
+        """A copy with one law parameter changed (canonical names of :mod:`delaysusp.grid`)."""
+        if parameter == "gain":
+            return self.with_gain(value)
+        if parameter not in self.parameters:
+            raise ValueError(
+                f"{self.name} has no parameter {parameter!r}; it has: gain, "
+                + ", ".join(self.parameters)
+            )
+        return replace(self, **{parameter: float(value)})
+
+    def describe(self) -> str:
+        """One line: formula and damper."""
+        damper = (
+            f"semi-active, c in [{self.c_min:g}, {self.c_max:g}] N*s/m"
+            if self.semiactive
+            else "ideal delayed force"
+        )
+        return f"{self.name}: F*(t) = {self.formula()} ({damper})"
+
+    def formula(self) -> str:
+        raise NotImplementedError
+
+    def to_dict(self) -> dict:
+        """Law name, parameters [N*s/m] and damper kind."""
+        out: dict = {"law": self.name}
+        for f in fields(self):
+            value = getattr(self, f.name)
+            out[f.name] = None if isinstance(value, float) and math.isinf(value) else value
+        out["formula"] = self.formula()
+        return out
+
+
+@dataclass(frozen=True)
+class ConstantDamping(ControlLaw):
+    """The paper's delayed damper, eq. (1) of [1]_: ``F*(t) = c_r (z2' - z1')(t - tau)``.
+
+    Parameters
+    ----------
+    cr : float
+        Adjustable damping ``c_r`` [N*s/m], >= 0.
+    c_min, c_max, semiactive
+        See :class:`ControlLaw`. ``semiactive=False`` (default here) is the paper's model.
+    """
+
+    cr: float = 800.0
+    semiactive: bool = field(default=False, kw_only=True)
+
+    name: ClassVar[str] = "constant"
+    parameters: ClassVar[tuple[str, ...]] = ("cr", "c_min", "c_max")
+
+    def _validate(self) -> None:
+        if self.cr < 0:
+            raise ValueError(f"cr must be >= 0 [N*s/m], got {self.cr!r}")
+
+    def demand_gains(self) -> np.ndarray:
+        return self.cr * _R
+
+    @property
+    def gain(self) -> float:
+        return self.cr
+
+    def with_gain(self, gain: float) -> ConstantDamping:
+        return replace(self, cr=float(gain))
+
+    def formula(self) -> str:
+        return f"{self.cr:g} (z2' - z1')(t - tau)"
+
+
+@dataclass(frozen=True)
+class Skyhook(ControlLaw):
+    """Continuous skyhook [2]_: ``F*(t) = c_sky z2'(t - tau)``.
+
+    The ideal skyhook damper acts between the body and an inertial "sky":
+    body force ``-c_sky z2'``; with ``F`` pushing the body down this is
+    ``F* = +c_sky z2'``. The semi-active damper realises it only while
+    ``z2' v > 0`` (clipped to ``c_min v`` otherwise).
+
+    Parameters
+    ----------
+    sky_gain : float
+        ``c_sky`` [N*s/m], >= 0.
+    """
+
+    sky_gain: float = 2000.0
+
+    name: ClassVar[str] = "skyhook"
+    parameters: ClassVar[tuple[str, ...]] = ("sky_gain", "c_min", "c_max")
+
+    def _validate(self) -> None:
+        if self.sky_gain < 0:
+            raise ValueError(f"sky_gain must be >= 0 [N*s/m], got {self.sky_gain!r}")
+
+    def demand_gains(self) -> np.ndarray:
+        return np.array([0.0, 0.0, 0.0, self.sky_gain])
+
+    @property
+    def gain(self) -> float:
+        return self.sky_gain
+
+    def with_gain(self, gain: float) -> Skyhook:
+        return replace(self, sky_gain=float(gain))
+
+    def formula(self) -> str:
+        return f"{self.sky_gain:g} z2'(t - tau)"
+
+
+@dataclass(frozen=True)
+class OnOffSkyhook(ControlLaw):
+    """On-off skyhook [2]_ [3]_ with a delayed decision.
+
+    ``F*(t) = c_max v(t - tau)`` if ``z2'(t - tau) v(t - tau) > 0``, else
+    ``c_min v(t - tau)``; realised in the passive band at the current ``v``.
+    Switching, hence always nonlinear (``semiactive`` must be True); its
+    linear bound for the step size is :class:`ConstantDamping` with ``c_max``.
+    The "gain" is ``c_max``.
+    """
+
+    name: ClassVar[str] = "onoff-skyhook"
+    linear_law: ClassVar[bool] = False
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if math.isinf(self.c_max):
+            raise ValueError("on-off skyhook needs a finite c_max [N*s/m]")
+
+    def demand_gains(self) -> np.ndarray:
+        raise ValueError("on-off skyhook is switching: no linear demand")
+
+    @property
+    def gain(self) -> float:
+        return self.c_max
+
+    def with_gain(self, gain: float) -> OnOffSkyhook:
+        return replace(self, c_max=float(gain))
+
+    def force_law(self, car: QuarterCar) -> ForceLaw:
+        s = np.array([0.0, 0.0, 0.0, 1.0])  # switching signal z2'
+        params = np.r_[self.c_min, self.c_max, s, _R]
+        return ForceLaw("onoff", params, force_vector(car), _output_force_vector(car))
+
+    def stiffest(self) -> ControlLaw:
+        return ConstantDamping(cr=self.c_max)
+
+    def formula(self) -> str:
+        return f"({self.c_max:g} if z2' v > 0 else {self.c_min:g}) v, at t - tau"
+
+
+@dataclass(frozen=True)
+class Groundhook(ControlLaw):
+    """Groundhook [3]_: ``F*(t) = -c_gnd z1'(t - tau)``.
+
+    The ideal groundhook damper acts between the wheel and the ground: wheel
+    force ``-c_gnd z1'``; ``F`` pushes the wheel up, so ``F* = -c_gnd z1'``.
+    Favours road holding (tire load) over comfort.
+
+    Parameters
+    ----------
+    ground_gain : float
+        ``c_gnd`` [N*s/m], >= 0.
+    """
+
+    ground_gain: float = 2000.0
+
+    name: ClassVar[str] = "groundhook"
+    parameters: ClassVar[tuple[str, ...]] = ("ground_gain", "c_min", "c_max")
+
+    def _validate(self) -> None:
+        if self.ground_gain < 0:
+            raise ValueError(f"ground_gain must be >= 0 [N*s/m], got {self.ground_gain!r}")
+
+    def demand_gains(self) -> np.ndarray:
+        return np.array([0.0, 0.0, -self.ground_gain, 0.0])
+
+    @property
+    def gain(self) -> float:
+        return self.ground_gain
+
+    def with_gain(self, gain: float) -> Groundhook:
+        return replace(self, ground_gain=float(gain))
+
+    def formula(self) -> str:
+        return f"-{self.ground_gain:g} z1'(t - tau)"
+
+
+@dataclass(frozen=True)
+class HybridSkyGround(ControlLaw):
+    """Hybrid skyhook-groundhook [3]_: ``F*(t) = G [alpha z2' - (1 - alpha) z1'](t - tau)``.
+
+    ``alpha = 1`` is skyhook with ``c_sky = G``, ``alpha = 0`` groundhook with ``c_gnd = G``.
+
+    Parameters
+    ----------
+    hybrid_gain : float
+        ``G`` [N*s/m], >= 0 (the law's scalar ``gain``).
+    alpha : float
+        Skyhook share, ``0 <= alpha <= 1`` [-].
+    """
+
+    hybrid_gain: float = 2000.0
+    alpha: float = 0.5
+
+    name: ClassVar[str] = "hybrid"
+    parameters: ClassVar[tuple[str, ...]] = ("alpha", "c_min", "c_max")
+
+    def _validate(self) -> None:
+        if self.hybrid_gain < 0:
+            raise ValueError(f"gain must be >= 0 [N*s/m], got {self.hybrid_gain!r}")
+        if not 0.0 <= self.alpha <= 1.0:
+            raise ValueError(f"alpha must be in [0, 1], got {self.alpha!r}")
+
+    def demand_gains(self) -> np.ndarray:
+        return self.hybrid_gain * np.array([0.0, 0.0, -(1.0 - self.alpha), self.alpha])
+
+    @property
+    def gain(self) -> float:
+        return self.hybrid_gain
+
+    def with_gain(self, gain: float) -> HybridSkyGround:
+        return replace(self, hybrid_gain=float(gain))
+
+    def formula(self) -> str:
+        return f"{self.hybrid_gain:g} [{self.alpha:g} z2' - {1 - self.alpha:g} z1'](t - tau)"
+
+
+#: Law name -> class.
+LAWS: dict[str, type[ControlLaw]] = {
+    "constant": ConstantDamping,
+    "skyhook": Skyhook,
+    "onoff-skyhook": OnOffSkyhook,
+    "groundhook": Groundhook,
+    "hybrid": HybridSkyGround,
+}
+
+
+def make_law(
+    name: str,
+    gain: float | None = None,
+    *,
+    alpha: float | None = None,
+    c_min: float | None = None,
+    c_max: float | None = None,
+    semiactive: bool | None = None,
+) -> ControlLaw:
+    """Build a law by name; ``None`` keeps each default.
+
+    ``gain`` is the law's scalar gain (``c_r``, ``c_sky``, ``c_gnd``, ``G``;
+    ``c_max`` for on-off skyhook).
+    """
+    key = name.strip().lower().replace("_", "-")
+    if key in ("onoff", "on-off", "on-off-skyhook"):
+        key = "onoff-skyhook"
+    if key not in LAWS:
+        raise ValueError(f"unknown law {name!r}; known: {', '.join(LAWS)}")
+    kwargs: dict = {}
+    if c_min is not None:
+        kwargs["c_min"] = c_min
+    if c_max is not None:
+        kwargs["c_max"] = c_max
+    if semiactive is not None:
+        kwargs["semiactive"] = semiactive
+    if alpha is not None:
+        if key != "hybrid":
+            raise ValueError("alpha applies to the hybrid law only")
+        kwargs["alpha"] = alpha
+    law = LAWS[key](**kwargs)
+    return law.with_gain(gain) if gain is not None else law
+
+
+# ---------------------------------------------------------------------------
+# exact stability of the linear laws
+
+
+@dataclass
+class LawStability:
+    """Exact delay stability of an ideal linear law (:func:`law_stability`).
+
+    Attributes
+    ----------
+    law : ControlLaw
+        The law analysed (ideal form).
+    analysis : StabilityAnalysis
+        Crossings, switches, all stable delay windows, critical delay (eq. 21-30 of [1]_).
+    delay_independent_gain : list of GainInterval
+        Gains ``g`` [N*s/m] (``Q = g Q1``, other parameters fixed) stable for every delay.
+    quasi_polynomial : QuasiPolynomial
+    """
+
+    law: ControlLaw
+    analysis: StabilityAnalysis
+    delay_independent_gain: list[GainInterval]
+    quasi_polynomial: QuasiPolynomial
+
+    def to_dict(self) -> dict:
+        out = {"law": self.law.to_dict()}
+        out.update(self.analysis.to_dict())
+        out["delay_independent_gain"] = [iv.to_list() for iv in self.delay_independent_gain]
+        out["delay_independent_gain_detail"] = [iv.to_dict() for iv in self.delay_independent_gain]
+        out["quasi_polynomial"] = self.quasi_polynomial.to_dict()
+        return out
+
+
+def _unit_qp(car: QuarterCar, law: ControlLaw) -> QuasiPolynomial:
+    return quasi_polynomial_from_dde(law.ideal().with_gain(1.0).linear_dde(car))
+
+
+def law_stability(car: QuarterCar, law: ControlLaw, tau_max: float = 0.5) -> LawStability:
+    """Every stability switch and window in ``[0, tau_max]`` [s] of the ideal ``law`` on ``car``.
+
+    The closed loop ``x' = A x + b_force g_d^T x(t - tau)`` has the
+    characteristic function ``det(sI - A) + g Q1(s) exp(-s tau)`` (rank-1 delayed
+    matrix): the paper's analysis (eq. 8-30 of [1]_) applies unchanged with the
+    law's gain ``g`` in place of ``c_r``.
+    """
+    ideal = law.ideal()
+    unit = _unit_qp(car, ideal)
+    qp = QuasiPolynomial(unit.p, ideal.gain * unit.q)
+    analysis = analyze_delay_stability(qp, tau_max)
+    gains = delay_independent_gain_intervals(unit.p, unit.q)
+    analysis.delay_independent_gain = gains
+    analysis.gain_name = "gain"
+    return LawStability(ideal, analysis, gains, qp)
+
+
+@dataclass
+class LawStabilityChart:
+    """Right-half-plane root counts of an ideal law over a (gain, tau) grid.
+
+    Attributes
+    ----------
+    law : ControlLaw
+    gains : ndarray, shape (G,)
+        [N*s/m].
+    taus : ndarray, shape (T,)
+        [s].
+    unstable_roots : ndarray of int, shape (G, T)
+    critical_delay : ndarray, shape (G,)
+        First delay of instability [s] (NaN: none up to ``taus[-1]``; 0: unstable at tau = 0).
+    delay_independent_gain : list of GainInterval
+    """
+
+    law: ControlLaw
+    gains: np.ndarray
+    taus: np.ndarray
+    unstable_roots: np.ndarray
+    critical_delay: np.ndarray
+    delay_independent_gain: list[GainInterval]
+
+    @property
+    def stable(self) -> np.ndarray:
+        """Boolean (G, T) map of asymptotic stability."""
+        return self.unstable_roots == 0
+
+    def to_dict(self) -> dict:
+        return {
+            "law": self.law.to_dict(),
+            "gains": self.gains.tolist(),
+            "taus": self.taus.tolist(),
+            "unstable_roots": self.unstable_roots.tolist(),
+            "critical_delay": [None if np.isnan(v) else float(v) for v in self.critical_delay],
+            "delay_independent_gain": [iv.to_list() for iv in self.delay_independent_gain],
+        }
+
+    def to_csv(self) -> str:
+        """Rows ``gain,tau,unstable_roots``."""
+        lines = ["gain,tau_s,unstable_roots"]
+        for i, g in enumerate(self.gains):
+            for j, t in enumerate(self.taus):
+                lines.append(f"{g!r},{t!r},{int(self.unstable_roots[i, j])}")
+        return "\n".join(lines) + "\n"
+
+
+def law_stability_chart(
+    car: QuarterCar, law: ControlLaw, gains: Sequence[float], taus: Sequence[float]
+) -> LawStabilityChart:
+    """Exact stability map of the ideal ``law`` over gains [N*s/m] x delays [s].
+
+    ``P`` does not depend on the gain and ``Q = g Q1``, so each gain costs one
+    crossing analysis (polynomial roots); counts at every delay follow from
+    its switches.
+    """
+    g = np.asarray(gains, dtype=float).ravel()
+    t = np.asarray(taus, dtype=float).ravel()
+    if g.size == 0 or t.size == 0 or np.any(g < 0) or np.any(t < 0):
+        raise ValueError("gains and taus must be non-empty and >= 0")
+    ideal = law.ideal()
+    unit = _unit_qp(car, ideal)
+    tau_max = max(float(t.max()), 1e-9)
+    counts = np.zeros((g.size, t.size), dtype=int)
+    crit = np.full(g.size, np.nan)
+    for i, gi in enumerate(g):
+        a = analyze_delay_stability(QuasiPolynomial(unit.p, gi * unit.q), tau_max)
+        counts[i] = [a.unstable_roots_at(float(tj)) for tj in t]
+        if a.critical_delay is not None:
+            crit[i] = a.critical_delay
+    return LawStabilityChart(
+        ideal, g, t, counts, crit, delay_independent_gain_intervals(unit.p, unit.q)
+    )
+
+
+# ---------------------------------------------------------------------------
+# simulation
+
+
+def law_step(car: QuarterCar, law: ControlLaw, tau: float, max_frequency: float, duration: float):
+    """Default RK4 step [s] for ``law``: from the modes of its stiffest linear bound."""
+    return default_step(law.stiffest().linear_dde(car), tau, max_frequency, duration)
+
+
+def simulate_law(
+    car: QuarterCar,
+    law: ControlLaw,
+    tau: float,
+    road,
+    duration: float,
+    dt: float | None = None,
+    **kwargs,
+):
+    """Simulate the quarter car with ``law`` acting through the delayed damper.
+
+    The car's own ``c_r`` is replaced by the law. Keyword arguments go to
+    :func:`~delaysusp.simulate.simulate` (``output_series``, ``state_bound``, ...).
+
+    Returns
+    -------
+    SimulationResult
+    """
+    from .simulate import simulate
+
+    if dt is None:
+        dt = law_step(car, law, float(tau), road.max_frequency, float(duration))
+    base = car.with_adjustable_damping(0.0)
+    return simulate(base, tau, road, duration, dt, force_law=law.force_law(car), **kwargs)
