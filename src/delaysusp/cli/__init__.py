@@ -10,12 +10,12 @@ from __future__ import annotations
 import sys
 
 from .. import __version__
-from . import chart_cmd, roots_cmd, simulate_cmd, stability_cmd
+from . import chart_cmd, control_cmd, design_cmd, roots_cmd, simulate_cmd, stability_cmd, sweep_cmd
 from .common import CliError, Parser, apply_config
 
 __all__ = ["main", "COMMANDS"]
 
-COMMANDS = [stability_cmd, roots_cmd, chart_cmd, simulate_cmd]
+COMMANDS = [stability_cmd, roots_cmd, chart_cmd, simulate_cmd, control_cmd, sweep_cmd, design_cmd]
 
 
 def build_parser() -> tuple[Parser, dict[str, Parser]]:

@@ -1,0 +1,262 @@
+"""``delaysusp control``: compare control laws under one delay (exact stability and ride).
+
+:func:`add_law_options` / :func:`law_from_args` are shared with ``sweep`` and ``design``.
+"""
+
+from __future__ import annotations
+
+import argparse
+from dataclasses import replace
+
+from ..comfort import weighted_rms_fast
+from ..control import LAWS, ControlLaw, law_stability, law_stability_chart, make_law, simulate_law
+from ..grid import parse_axis
+from .common import (
+    CliError,
+    add_model_options,
+    add_output_options,
+    model_from_args,
+    number,
+    print_json,
+)
+from .simulate_cmd import add_road_options, road_from_args
+
+__all__ = ["NAME", "HELP", "configure", "run", "add_law_options", "law_from_args"]
+
+NAME = "control"
+HELP = "semi-active control laws under delay: exact stability windows, charts, ride comparison"
+
+
+def add_law_options(parser: argparse.ArgumentParser, *, allow_all: bool = False) -> None:
+    """``--law``, ``--gain``, ``--alpha``, ``--c-min``, ``--c-max``, ``--damper``."""
+    g = parser.add_argument_group("control law")
+    choices = (*LAWS, "all") if allow_all else tuple(LAWS)
+    g.add_argument(
+        "--law",
+        choices=choices,
+        default="all" if allow_all else "constant",
+        help="law through the delayed damper (default: %(default)s)",
+    )
+    g.add_argument(
+        "--gain",
+        type=number(minimum=0, unit="N*s/m"),
+        default=None,
+        help="the law's gain: c_r, c_sky, c_gnd, hybrid G, or c_max of on-off "
+        "[N*s/m] (default: --cr for constant, 2000 otherwise)",
+    )
+    g.add_argument(
+        "--alpha",
+        type=number(minimum=0),
+        default=None,
+        help="hybrid skyhook share, 0..1 (default 0.5)",
+    )
+    g.add_argument(
+        "--c-min",
+        type=number(minimum=0, unit="N*s/m"),
+        default=0.0,
+        help="damper minimum damping [N*s/m] (default: %(default)g)",
+    )
+    g.add_argument(
+        "--c-max",
+        type=number(minimum=0, unit="N*s/m"),
+        default=3000.0,
+        help="damper maximum damping [N*s/m] (default: %(default)g)",
+    )
+    g.add_argument(
+        "--damper",
+        choices=("ideal", "semiactive"),
+        default=None,
+        help="ideal delayed force (linear, the paper's model) or semi-active passive "
+        "band (default: ideal for constant, semiactive for the other laws)",
+    )
+
+
+def law_from_args(args: argparse.Namespace, name: str | None = None) -> ControlLaw:
+    """Build the law from parsed options (``name`` overrides ``--law``)."""
+    name = name or args.law
+    gain = args.gain
+    if gain is None and name == "constant":
+        gain = args.adjustable_damping
+    damper = args.damper or ("ideal" if name == "constant" else "semiactive")
+    try:
+        return make_law(
+            name,
+            gain,
+            alpha=args.alpha if name == "hybrid" else None,
+            c_min=args.c_min,
+            c_max=args.c_max,
+            semiactive=damper == "semiactive",
+        )
+    except ValueError as exc:
+        raise CliError(str(exc)) from None
+
+
+def configure(parser: argparse.ArgumentParser) -> None:
+    add_model_options(parser)
+    add_law_options(parser, allow_all=True)
+    add_road_options(parser)
+    g = parser.add_argument_group("analysis")
+    g.add_argument(
+        "--tau",
+        type=number(minimum=0, unit="s"),
+        default=0.02,
+        help="delay for the ride comparison [s] (default: %(default)g)",
+    )
+    g.add_argument(
+        "--tau-max",
+        type=number(minimum=0, exclusive=True, unit="s"),
+        default=0.2,
+        help="delay range of the stability analysis [s] (default: %(default)g)",
+    )
+    g.add_argument(
+        "--duration",
+        type=number(minimum=0, exclusive=True, unit="s"),
+        default=5.0,
+        help="simulated time of the ride comparison [s] (default: %(default)g)",
+    )
+    g.add_argument("--no-simulate", action="store_true", help="stability only, no ride comparison")
+    g.add_argument(
+        "--chart-gain",
+        metavar="gain:START:STOP:COUNT",
+        help="(gain, tau) stability chart of one linear law; needs --chart-tau",
+    )
+    g.add_argument("--chart-tau", metavar="tau:START:STOP:COUNT", help="delay axis of the chart")
+    g.add_argument("--plot", metavar="FIG.png", help="figure of the chart")
+    g.add_argument("--csv", metavar="FILE.csv", help="chart as gain,tau_s,unstable_roots")
+    add_output_options(parser)
+
+
+def _fmt_windows(windows) -> str:
+    return ", ".join(f"[{a * 1e3:.4g}, {b * 1e3:.4g}]" for a, b in windows[:4]) + (
+        " ..." if len(windows) > 4 else ""
+    )
+
+
+def run(args: argparse.Namespace) -> int:
+    car = model_from_args(args)
+    road = road_from_args(args)
+    names = list(LAWS) if args.law == "all" else [args.law]
+    if args.chart_gain or args.chart_tau:
+        return _chart(args, car, names)
+    rows = []
+    for name in names:
+        law = law_from_args(args, name)
+        row: dict = {"law": law.to_dict(), "description": law.describe()}
+        if law.linear_law:
+            st = law_stability(car, law, args.tau_max)
+            row["stability"] = st.to_dict()
+            row["stable_at_tau"] = st.analysis.is_stable_at(min(args.tau, args.tau_max))
+        if not args.no_simulate:
+            variants = (
+                [("semiactive", replace(law, semiactive=True)), ("ideal", law.ideal())]
+                if law.linear_law
+                else [("semiactive", law)]
+            )
+            for damper, lw in variants:
+                r = simulate_law(car, lw, args.tau, road, args.duration, output_series=True)
+                row[damper] = {
+                    "rms": r.rms,
+                    "weighted_rms_body_acceleration": weighted_rms_fast(
+                        r.signals["body_acceleration"], r.dt
+                    )
+                    if r.t.size > 1
+                    else None,
+                    "tire_load_ratio": r.tire_load_ratio,
+                    "diverged": r.diverged,
+                    "diverged_at": r.diverged_at,
+                }
+        rows.append(row)
+    if args.json:
+        print_json({"tau_s": args.tau, "road": road.to_dict(), "laws": rows})
+        return 0
+    print(
+        f"Control laws through the delayed damper; ride at tau = {args.tau:g} s over "
+        f"{road.to_dict()['kind']}, {args.duration:g} s; damper band "
+        f"[{args.c_min:g}, {args.c_max:g}] N*s/m"
+    )
+    print()
+    print("  law            gain     delay-indep. gain   critical delay [ms]  stable windows [ms]")
+    for row in rows:
+        law = row["law"]
+        st = row.get("stability")
+        gain = law.get("cr", law.get("sky_gain", law.get("ground_gain", law.get("hybrid_gain"))))
+        if gain is None:
+            gain = law["c_max"]
+        if st is None:
+            print(f"  {law['law']:<13}  {gain:<7g}  (switching law: no linear analysis)")
+            continue
+        from ..stability import GainInterval
+
+        ivs = [GainInterval(**d) for d in st["delay_independent_gain_detail"]]
+        crit = st["critical_delay"]
+        print(
+            f"  {law['law']:<13}  {gain:<7g}  {', '.join(str(i) for i in ivs) or 'none':<18}  "
+            f"{'none' if crit is None else f'{crit * 1e3:.4g}':<19}  "
+            f"{_fmt_windows(st['stable_delay_intervals'])}"
+        )
+    if not args.no_simulate:
+        print()
+        print(
+            "  law            damper       a_w [m/s^2]  RMS z2'' [m/s^2]  RMS travel [m]  "
+            "RMS tire load [N]  status"
+        )
+        for row in rows:
+            for damper in ("semiactive", "ideal"):
+                r = row.get(damper)
+                if r is None:
+                    continue
+                status = f"DIVERGED at {r['diverged_at']:.3g} s" if r["diverged"] else "ok"
+                if damper == "ideal" and not row.get("stable_at_tau", True):
+                    status += " (linear law unstable at this tau: grows)"
+                aw = r["weighted_rms_body_acceleration"]
+                print(
+                    f"  {row['law']['law']:<13}  {damper:<11}  {aw:11.4g}  "
+                    f"{r['rms']['body_acceleration']:16.4g}  {r['rms']['suspension_travel']:14.4g}"
+                    f"  {r['rms']['tire_load']:17.4g}  {status}"
+                )
+        print()
+        print(
+            "  a_w: ISO 2631-1 W_k weighted RMS body acceleration; semi-active: force clipped to "
+            "[c_min v, c_max v] at the current relative velocity (never does positive work)"
+        )
+    return 0
+
+
+def _chart(args, car, names) -> int:
+    if not (args.chart_gain and args.chart_tau):
+        raise CliError("--chart-gain and --chart-tau go together")
+    if len(names) != 1:
+        raise CliError("a chart needs one --law")
+    try:
+        ga = parse_axis(args.chart_gain, control=True)
+        ta = parse_axis(args.chart_tau)
+    except ValueError as exc:
+        raise CliError(str(exc)) from None
+    if not ta.is_delay:
+        raise CliError("--chart-tau must be a tau axis, e.g. tau:0:0.1:101")
+    law = law_from_args(args, names[0])
+    if not law.linear_law:
+        raise CliError(f"{law.name} is switching: no exact linear chart")
+    chart = law_stability_chart(car, law, ga.values, ta.values)
+    if args.csv:
+        from ..fileio import atomic_write_text
+
+        atomic_write_text(args.csv, chart.to_csv())
+    if args.plot:
+        from ..plotting.design import plot_law_chart
+
+        fig, _ = plot_law_chart(chart)
+        fig.savefig(args.plot, dpi=120)
+    if args.json:
+        print_json(chart.to_dict())
+    else:
+        stable = chart.stable
+        print(
+            f"{law.name} (ideal delayed force): {stable.sum()} of {stable.size} cells stable; "
+            "delay-independent gains: "
+            + (", ".join(str(i) for i in chart.delay_independent_gain) or "none")
+        )
+        for path in (args.csv, args.plot):
+            if path:
+                print(f"  wrote {path}")
+    return 0

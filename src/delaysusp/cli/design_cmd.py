@@ -1,0 +1,169 @@
+"""``delaysusp design``: the law's gains that ride best at a given delay, within limits; Pareto figure."""
+
+from __future__ import annotations
+
+import argparse
+
+import numpy as np
+
+from ..control import ConstantDamping
+from ..design import DesignConstraints, comfort_vs_delay, design, pareto_front
+from .common import (
+    CliError,
+    add_model_options,
+    add_output_options,
+    model_from_args,
+    number,
+    print_json,
+)
+from .control_cmd import add_law_options, law_from_args
+from .simulate_cmd import add_road_options, road_from_args
+
+__all__ = ["NAME", "HELP", "configure", "run"]
+
+NAME = "design"
+HELP = "delay-aware design: best comfort within travel/tire-load limits, Pareto front figure"
+
+
+def configure(parser: argparse.ArgumentParser) -> None:
+    add_model_options(parser)
+    add_law_options(parser)
+    add_road_options(parser)
+    g = parser.add_argument_group("design")
+    g.add_argument(
+        "--tau",
+        type=number(minimum=0, unit="s"),
+        default=0.02,
+        help="actuator delay [s] (default: %(default)g)",
+    )
+    g.add_argument(
+        "--duration",
+        type=number(minimum=0, exclusive=True, unit="s"),
+        default=5.0,
+        help="simulated time [s] (default: %(default)g)",
+    )
+    g.add_argument(
+        "--max-travel",
+        type=number(minimum=0, exclusive=True, unit="m"),
+        default=None,
+        help="suspension travel limit [m] (default: the paper setting's value)",
+    )
+    g.add_argument(
+        "--max-tire-load-ratio",
+        type=number(minimum=0, exclusive=True),
+        default=None,
+        help="dynamic/static tire load limit (default: the paper setting's value)",
+    )
+    g.add_argument(
+        "--statistic",
+        choices=("rms", "peak"),
+        default="rms",
+        help="limits on RMS or peak values (default: %(default)s)",
+    )
+    g.add_argument("--gain-min", type=number(minimum=0, unit="N*s/m"), default=None)
+    g.add_argument("--gain-max", type=number(minimum=0, exclusive=True, unit="N*s/m"), default=None)
+    g.add_argument(
+        "--grid",
+        type=number(minimum=3, integer=True),
+        default=31,
+        help="gain grid points before refinement (default: %(default)s)",
+    )
+    g.add_argument(
+        "--plot",
+        metavar="FIG.png",
+        help="Pareto front (comfort vs road holding) with the stability boundary, "
+        "and comfort vs delay of the paper setting",
+    )
+    g.add_argument("--workers", type=number(minimum=1, integer=True), default=None)
+    add_output_options(parser)
+
+
+def _line(label, e) -> str:
+    if e is None:
+        return f"  {label:<16} none feasible"
+    return (
+        f"  {label:<16} {e.law.formula():<44} a_w = {e.comfort:.4g} m/s^2, "
+        f"travel {e.travel:.4g} m, tire load ratio {e.tire_load_ratio:.4g}"
+    )
+
+
+def run(args: argparse.Namespace) -> int:
+    car = model_from_args(args)
+    road = road_from_args(args)
+    law = law_from_args(args)
+    try:
+        cons = DesignConstraints(args.max_travel, args.max_tire_load_ratio, args.statistic)
+        gr = None
+        if args.gain_min is not None or args.gain_max is not None:
+            gr = (args.gain_min or 0.0, args.gain_max if args.gain_max is not None else 5000.0)
+        res = design(
+            car,
+            law,
+            args.tau,
+            road,
+            args.duration,
+            constraints=cons,
+            gain_range=gr,
+            grid=int(args.grid),
+            workers=args.workers and int(args.workers),
+        )
+    except ValueError as exc:
+        raise CliError(str(exc)) from None
+    study = None
+    front = None
+    if args.plot or args.json:
+        hi = (
+            gr[1]
+            if gr
+            else (law.c_max if np.isfinite(law.c_max) else 5000.0)
+            * (1 if isinstance(law, ConstantDamping) else 2)
+        )
+        front = pareto_front(
+            car,
+            law,
+            args.tau,
+            road,
+            args.duration,
+            np.linspace(0, hi, 21),
+            workers=args.workers and int(args.workers),
+        )
+        taus = np.linspace(0.0, max(2.5 * args.tau, 0.05), 26)
+        study = comfort_vs_delay(
+            car, ConstantDamping(cr=car.adjustable_damping), taus, road, args.duration
+        )
+    if args.plot:
+        from ..plotting.design import save_design_figure
+
+        save_design_figure(args.plot, front, res, study)
+    if args.json:
+        out = res.to_dict()
+        out["pareto"] = front.to_dict()
+        out["delay_study"] = study.to_dict()
+        print_json(out)
+        return 0
+    print(
+        f"Design of {law.name} ({'semi-active' if law.semiactive else 'ideal'}) at tau = "
+        f"{args.tau:g} s over {road.to_dict()['kind']}, {args.duration:g} s"
+    )
+    print(
+        f"  limits ({cons.statistic}): travel <= {res.max_travel:.4g} m, tire load ratio <= "
+        f"{res.max_tire_load_ratio:.4g}"
+        + ("  (the paper setting's values)" if args.max_travel is None else "")
+    )
+    print(_line("recommended", res.best))
+    print(_line("paper setting", res.paper))
+    print(_line("best constant", res.best_constant))
+    if res.best is not None:
+        print(
+            f"  comfort improvement over the paper setting: {100 * res.improvement_over_paper:.1f} %"
+        )
+    for note in res.notes:
+        print(f"  note: {note}")
+    if study is not None:
+        print(
+            f"  delay study (paper setting): best tau = {study.best_tau:g} s, a_w "
+            f"{100 * study.improvement_over_zero_delay:.1f} % below tau = 0; caveat: {study.caveat}"
+        )
+    if args.plot:
+        print(f"  wrote {args.plot}")
+    return 0

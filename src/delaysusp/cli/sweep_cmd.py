@@ -1,0 +1,161 @@
+"""``delaysusp sweep``: simulations over a grid of two parameters, appended to a CSV, resumable.
+
+Example::
+
+    delaysusp sweep --x cr:500:1500:101 --y tau:0:0.1:101 --out sweep.csv
+    delaysusp sweep --x cr:500:1500:101 --y tau:0:0.1:101 --out sweep.csv --resume
+    delaysusp sweep --law skyhook --x gain:0:5000:51 --y tau:0:0.05:51 --out sky.csv \\
+        --executor dask --scheduler tcp://10.0.0.5:8786
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+import numpy as np
+
+from ..grid import parse_axis
+from ..sweep import SweepSpec, run_sweep
+from .common import (
+    CliError,
+    add_model_options,
+    add_output_options,
+    model_from_args,
+    number,
+    print_json,
+)
+from .control_cmd import add_law_options, law_from_args
+from .simulate_cmd import add_road_options, add_simulation_options, road_from_args
+
+__all__ = ["NAME", "HELP", "configure", "run"]
+
+NAME = "sweep"
+HELP = (
+    "grid of simulations over two parameters (CSV rows as they finish; --resume; --executor dask)"
+)
+
+
+def configure(parser: argparse.ArgumentParser) -> None:
+    add_model_options(parser)
+    add_law_options(parser)
+    add_road_options(parser)
+    add_simulation_options(parser, tau_list=False)
+    g = parser.add_argument_group("sweep")
+    g.add_argument(
+        "--x",
+        required=True,
+        metavar="NAME:START:STOP:COUNT",
+        help="first axis: tau, a model parameter (cr, k2, ...) or a law parameter "
+        "(gain, csky, cgnd, alpha, cmin, cmax)",
+    )
+    g.add_argument("--y", required=True, metavar="NAME:START:STOP:COUNT", help="second axis")
+    g.add_argument(
+        "--out",
+        required=True,
+        metavar="FILE.csv",
+        help="CSV, one row per grid point (axis columns, then the indices)",
+    )
+    g.add_argument(
+        "--resume",
+        action="store_true",
+        help="continue FILE.csv: keep its finished points, compute the rest",
+    )
+    g.add_argument("--overwrite", action="store_true", help="start FILE.csv afresh if it exists")
+    g.add_argument(
+        "--executor",
+        choices=("local", "dask"),
+        default="local",
+        help="all local cores (default) or a Dask cluster",
+    )
+    g.add_argument(
+        "--scheduler",
+        metavar="tcp://HOST:PORT",
+        help="existing Dask scheduler (default: a LocalCluster)",
+    )
+    g.add_argument(
+        "--workers",
+        type=number(minimum=1, integer=True),
+        default=None,
+        help="threads (local) or LocalCluster processes (default: all cores)",
+    )
+    g.add_argument(
+        "--chunk",
+        type=number(minimum=1, integer=True),
+        default=None,
+        help="grid points per task (default: about 8 tasks per worker, at most 64)",
+    )
+    add_output_options(parser, progress=True)
+
+
+def run(args: argparse.Namespace) -> int:
+    car = model_from_args(args)
+    road = road_from_args(args)
+    law = law_from_args(args)
+    if args.scheduler and args.executor != "dask":
+        raise CliError("--scheduler needs --executor dask")
+    try:
+        x = parse_axis(args.x, control=True)
+        y = parse_axis(args.y, control=True)
+        spec = SweepSpec(
+            x,
+            y,
+            car,
+            law,
+            road,
+            args.duration,
+            tau=float(args.tau),
+            dt=args.dt,
+            state_bound=args.state_bound,
+        )
+    except ValueError as exc:
+        raise CliError(str(exc)) from None
+    try:
+        result = run_sweep(
+            spec,
+            args.out,
+            executor=args.executor,
+            workers=int(args.workers) if args.workers else None,
+            scheduler=args.scheduler,
+            chunk=int(args.chunk) if args.chunk else None,
+            resume=args.resume,
+            overwrite=args.overwrite,
+            quiet=args.quiet,
+        )
+    except (FileExistsError, ValueError) as exc:
+        raise CliError(str(exc)) from None
+    except ImportError as exc:
+        raise CliError(str(exc)) from None
+    except OSError as exc:
+        if (
+            type(exc).__name__ in ("CommClosedError", "TimeoutError")
+            or "connect" in str(exc).lower()
+        ):
+            raise CliError(f"cannot reach the Dask scheduler {args.scheduler}: {exc}") from None
+        raise
+    if args.json:
+        print_json(result.to_dict())
+        return 0
+    v = result.values
+    print(f"sweep {x} x {y}: {spec.size} points ({law.describe()})")
+    print(
+        f"  computed {result.computed}, reused {result.reused} (resume), "
+        f"{result.elapsed:.2f} s, {result.simulations_per_second:.1f} simulations/s "
+        f"on {result.workers} {result.executor} worker(s)"
+    )
+    div = int(np.nansum(v["diverged"]))
+    print(f"  diverged: {div} of {spec.size}")
+    aw = np.where(v["diverged"] == 0, v["weighted_rms_body_acceleration"], np.nan)
+    if np.any(np.isfinite(aw)):
+        i, j = np.unravel_index(int(np.nanargmin(aw)), aw.shape)
+        print(
+            f"  best comfort: a_w = {aw[i, j]:.4g} m/s^2 at {x.name} = {x.values[i]:g}, "
+            f"{y.name} = {y.values[j]:g} (RMS travel {v['rms_suspension_travel'][i, j]:.4g} m, "
+            f"RMS tire load {v['rms_tire_load'][i, j]:.4g} N)"
+        )
+    for note in result.notes:
+        print(f"  note: {note}")
+    print(f"  wrote {args.out}")
+    if not math.isfinite(result.elapsed):  # pragma: no cover
+        return 1
+    return 0

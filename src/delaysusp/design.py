@@ -1,0 +1,580 @@
+"""Delay-aware design: the gains that ride best for a given actuator delay, within limits.
+
+For a control law of :mod:`delaysusp.control`, a delay ``tau`` [s], a road
+and a duration, :func:`design` minimises the ISO 2631-1 W_k weighted RMS
+body acceleration ``a_w`` [m/s^2] over the law's gain (and ``alpha`` for
+the hybrid law), subject to
+
+* suspension travel ``|z2 - z1|`` at most ``max_travel`` [m],
+* dynamic tire load over static load at most ``max_tire_load_ratio`` [-],
+* no divergence, and for ideal (linear) laws exact asymptotic stability at
+  ``tau`` (:func:`~delaysusp.control.law_stability`); semi-active laws are
+  passive and cannot diverge.
+
+Both limits use the RMS (default, the paper's Tables 3-4 indices) or the peak. When a limit is
+not given it defaults to the paper's setting (constant ``c_r`` of the car,
+ideal delayed force) at the same delay, so the design is compared with the
+paper "under the same constraints": never worse in travel and tire load.
+
+:func:`pareto_front` samples the gains and returns the non-dominated
+settings of comfort (``a_w``) against road holding (RMS dynamic tire load
+ratio), with the gains where the ideal law loses stability at ``tau``.
+:func:`comfort_vs_delay` answers the paper's remark that a well-chosen delay
+improves comfort with numbers -- with the caveat that the delay is a
+property of the hardware, rarely a design choice.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Sequence
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field, replace
+from typing import Literal
+
+import numpy as np
+
+from .control import ConstantDamping, ControlLaw, HybridSkyGround, law_stability
+from .model import QuarterCar
+from .roads import Road
+from .sweep import evaluate_case
+
+__all__ = [
+    "DesignConstraints",
+    "Evaluation",
+    "DesignResult",
+    "ParetoFront",
+    "DelayStudy",
+    "evaluate",
+    "design",
+    "pareto_front",
+    "comfort_vs_delay",
+]
+
+Statistic = Literal["peak", "rms"]
+
+
+@dataclass(frozen=True)
+class DesignConstraints:
+    """Limits of the design.
+
+    Parameters
+    ----------
+    max_travel : float or None
+        Suspension travel limit [m]; None: the paper setting's value.
+    max_tire_load_ratio : float or None
+        Dynamic / static tire load limit [-]; None: the paper setting's value.
+    statistic : {"rms", "peak"}
+        Whether the limits apply to the RMS (default) or the peak value.
+    """
+
+    max_travel: float | None = None
+    max_tire_load_ratio: float | None = None
+    statistic: Statistic = "rms"
+
+    def __post_init__(self) -> None:
+        if self.statistic not in ("peak", "rms"):
+            raise ValueError(f"statistic must be 'peak' or 'rms', got {self.statistic!r}")
+        for name in ("max_travel", "max_tire_load_ratio"):
+            v = getattr(self, name)
+            if v is not None and not (math.isfinite(v) and v > 0):
+                raise ValueError(f"{name} must be a finite number > 0, got {v!r}")
+
+    def to_dict(self) -> dict:
+        return {
+            "max_travel_m": self.max_travel,
+            "max_tire_load_ratio": self.max_tire_load_ratio,
+            "statistic": self.statistic,
+        }
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    """One simulated setting.
+
+    Attributes
+    ----------
+    law : ControlLaw
+    tau : float
+        [s].
+    comfort : float
+        W_k weighted RMS body acceleration ``a_w`` [m/s^2].
+    travel : float
+        Travel by the constraint statistic [m].
+    tire_load_ratio : float
+        Dynamic / static tire load by the constraint statistic [-].
+    rms_tire_load_ratio : float
+        RMS dynamic / static tire load (road holding axis of the Pareto front) [-].
+    diverged : bool
+    linear_stable : bool or None
+        Exact stability at ``tau`` of the ideal law (None for switching laws).
+    indices : dict
+        Every index of :data:`delaysusp.sweep.INDEX_COLUMNS`.
+    """
+
+    law: ControlLaw
+    tau: float
+    comfort: float
+    travel: float
+    tire_load_ratio: float
+    rms_tire_load_ratio: float
+    diverged: bool
+    linear_stable: bool | None
+    indices: dict = field(repr=False)
+
+    def stable_enough(self) -> bool:
+        """Not diverged and, for an ideal law, asymptotically stable."""
+        if self.diverged or not math.isfinite(self.comfort):
+            return False
+        return self.law.semiactive or bool(self.linear_stable)
+
+    def feasible(self, max_travel: float, max_ratio: float) -> bool:
+        """Within both limits (small relative slack 1e-9) and stable."""
+        return (
+            self.stable_enough()
+            and self.travel <= max_travel * (1 + 1e-9)
+            and self.tire_load_ratio <= max_ratio * (1 + 1e-9)
+        )
+
+    def to_dict(self) -> dict:
+        return {
+            "law": self.law.to_dict(),
+            "tau_s": self.tau,
+            "weighted_rms_body_acceleration": self.comfort,
+            "travel_m": self.travel,
+            "tire_load_ratio": self.tire_load_ratio,
+            "rms_tire_load_ratio": self.rms_tire_load_ratio,
+            "diverged": self.diverged,
+            "linear_stable": self.linear_stable,
+            "indices": dict(self.indices),
+        }
+
+
+def _linear_stable(car: QuarterCar, law: ControlLaw, tau: float) -> bool | None:
+    if not law.linear_law:
+        return None
+    return law_stability(car, law, max(tau, 1e-6) * 1.01 + 1e-6).analysis.is_stable_at(tau)
+
+
+def evaluate(
+    car: QuarterCar,
+    law: ControlLaw,
+    tau: float,
+    road: Road,
+    duration: float,
+    *,
+    statistic: Statistic = "rms",
+    dt: float | None = None,
+) -> Evaluation:
+    """Simulate ``law`` at ``tau`` [s] over ``road`` and reduce to the design quantities."""
+    v = evaluate_case(car, law, tau, road, duration, dt)
+    stat = "peak" if statistic == "peak" else "rms"
+    travel = v[f"{stat}_suspension_travel"]
+    ratio = v["tire_load_peak_ratio"] if stat == "peak" else v["tire_load_ratio"]
+    return Evaluation(
+        law=law,
+        tau=float(tau),
+        comfort=v["weighted_rms_body_acceleration"],
+        travel=travel,
+        tire_load_ratio=ratio,
+        rms_tire_load_ratio=v["tire_load_ratio"],
+        diverged=bool(v["diverged"]),
+        linear_stable=_linear_stable(car, law, float(tau)),
+        indices=v,
+    )
+
+
+def _map(fn, items, workers):
+    items = list(items)
+    if workers == 1 or len(items) < 2:
+        return [fn(i) for i in items]
+    with ThreadPoolExecutor(max_workers=workers) as pool:
+        return list(pool.map(fn, items))
+
+
+@dataclass
+class DesignResult:
+    """Outcome of :func:`design`.
+
+    Attributes
+    ----------
+    best : Evaluation or None
+        The best feasible setting (None if none is feasible).
+    paper : Evaluation
+        The paper's constant ``c_r`` with the ideal delayed force, same delay and road.
+    best_constant : Evaluation or None
+        The best feasible constant ``c_r`` (ideal, the paper's model) under the same limits.
+    evaluations : list of Evaluation
+        Every setting simulated (grid and refinement).
+    max_travel, max_tire_load_ratio : float
+        Limits used [m], [-].
+    constraints : DesignConstraints
+    tau : float
+        [s].
+    """
+
+    best: Evaluation | None
+    paper: Evaluation
+    best_constant: Evaluation | None
+    evaluations: list[Evaluation]
+    max_travel: float
+    max_tire_load_ratio: float
+    constraints: DesignConstraints
+    tau: float
+    notes: list[str] = field(default_factory=list)
+
+    @property
+    def improvement_over_paper(self) -> float:
+        """Relative reduction of ``a_w`` against the paper's setting (0.1 = 10 % better)."""
+        if self.best is None:
+            return math.nan
+        return 1.0 - self.best.comfort / self.paper.comfort
+
+    def to_dict(self) -> dict:
+        return {
+            "tau_s": self.tau,
+            "best": None if self.best is None else self.best.to_dict(),
+            "paper": self.paper.to_dict(),
+            "best_constant": None if self.best_constant is None else self.best_constant.to_dict(),
+            "improvement_over_paper": self.improvement_over_paper,
+            "limits": {
+                "max_travel_m": self.max_travel,
+                "max_tire_load_ratio": self.max_tire_load_ratio,
+                "statistic": self.constraints.statistic,
+            },
+            "evaluations": len(self.evaluations),
+            "notes": list(self.notes),
+        }
+
+
+def _optimise(
+    car, law, tau, road, duration, lo, hi, limits, statistic, grid, workers, alphas
+) -> tuple[Evaluation | None, list[Evaluation]]:
+    """Grid over the gain (and alpha), then golden-section refinement of the gain."""
+    max_travel, max_ratio = limits
+    gains = np.linspace(lo, hi, grid)
+    if alphas is not None:
+        cands = [law.with_gain(g).with_parameter("alpha", a) for a in alphas for g in gains]
+    else:
+        cands = [law.with_gain(g) for g in gains]
+    evals = _map(
+        lambda lw: evaluate(car, lw, tau, road, duration, statistic=statistic), cands, workers
+    )
+    feasible = [e for e in evals if e.feasible(max_travel, max_ratio)]
+    if not feasible:
+        return None, evals
+    best = min(feasible, key=lambda e: e.comfort)
+    # refine the gain between the neighbouring grid points (golden section, feasible only)
+    step = (hi - lo) / max(grid - 1, 1)
+    a, b = max(lo, best.law.gain - step), min(hi, best.law.gain + step)
+    invphi = (math.sqrt(5.0) - 1.0) / 2.0
+
+    def f(g):
+        e = evaluate(car, best.law.with_gain(g), tau, road, duration, statistic=statistic)
+        evals.append(e)
+        return (e.comfort if e.feasible(max_travel, max_ratio) else math.inf), e
+
+    c, d = b - invphi * (b - a), a + invphi * (b - a)
+    (fc, ec), (fd, ed) = f(c), f(d)
+    for _ in range(14):
+        if fc < fd:
+            b, d, fd, ed = d, c, fc, ec
+            c = b - invphi * (b - a)
+            fc, ec = f(c)
+        else:
+            a, c, fc, ec = c, d, fd, ed
+            d = a + invphi * (b - a)
+            fd, ed = f(d)
+    for e in (ec, ed):
+        if e.feasible(max_travel, max_ratio) and e.comfort < best.comfort:
+            best = e
+    return best, evals
+
+
+def design(
+    car: QuarterCar,
+    law: ControlLaw,
+    tau: float,
+    road: Road,
+    duration: float,
+    *,
+    constraints: DesignConstraints | None = None,
+    gain_range: tuple[float, float] | None = None,
+    alphas: Sequence[float] | None = None,
+    grid: int = 31,
+    workers: int | None = None,
+) -> DesignResult:
+    """The gain (and ``alpha``) of ``law`` with the best comfort at delay ``tau``, within limits.
+
+    Parameters
+    ----------
+    car : QuarterCar
+        Parameters [SI]; its ``adjustable_damping`` is the paper's setting (baseline).
+    law : ControlLaw
+        Law and damper (bounds ``[c_min, c_max]`` [N*s/m] fixed: the hardware).
+    tau : float
+        Actuator delay [s].
+    road : Road
+    duration : float
+        [s].
+    constraints : DesignConstraints, optional
+        Limits (default: the paper setting's travel and tire load).
+    gain_range : (float, float), optional
+        Gain search interval [N*s/m] (default ``[c_min, c_max]`` for the constant
+        law, ``[0, 2 c_max]`` otherwise; ``[0, 5000]`` if ``c_max`` is infinite).
+    alphas : sequence of float, optional
+        ``alpha`` grid for the hybrid law (default 0, 0.1, ..., 1).
+    grid : int
+        Gain grid points before refinement.
+    workers : int, optional
+        Threads (default all cores).
+
+    Returns
+    -------
+    DesignResult
+    """
+    constraints = constraints or DesignConstraints()
+    workers = int(workers or os.cpu_count() or 1)
+    stat = constraints.statistic
+    paper_law = ConstantDamping(cr=car.adjustable_damping)
+    paper = evaluate(car, paper_law, tau, road, duration, statistic=stat)
+    notes = []
+    max_travel = constraints.max_travel if constraints.max_travel is not None else paper.travel
+    max_ratio = (
+        constraints.max_tire_load_ratio
+        if constraints.max_tire_load_ratio is not None
+        else paper.tire_load_ratio
+    )
+    if not paper.feasible(max_travel, max_ratio):
+        notes.append(
+            "the paper's setting itself violates the limits (or is unstable) at this delay"
+        )
+    cmax = law.c_max if math.isfinite(law.c_max) else 5000.0
+    if gain_range is None:
+        gain_range = (law.c_min, cmax) if isinstance(law, ConstantDamping) else (0.0, 2.0 * cmax)
+    lo, hi = (float(v) for v in gain_range)
+    if not (0 <= lo < hi and math.isfinite(hi)):
+        raise ValueError(f"gain_range must satisfy 0 <= lo < hi < inf, got {gain_range!r}")
+    if isinstance(law, HybridSkyGround):
+        alphas = np.linspace(0.0, 1.0, 11) if alphas is None else np.asarray(alphas, float)
+    else:
+        alphas = None
+    limits = (max_travel, max_ratio)
+    best, evals = _optimise(
+        car, law, tau, road, duration, lo, hi, limits, stat, grid, workers, alphas
+    )
+    best_const, const_evals = _optimise(
+        car, paper_law, tau, road, duration, 0.0, 3000.0, limits, stat, grid, workers, None
+    )
+    if best is None:
+        notes.append("no feasible setting of the law within the limits")
+    return DesignResult(
+        best=best,
+        paper=paper,
+        best_constant=best_const,
+        evaluations=evals + const_evals,
+        max_travel=max_travel,
+        max_tire_load_ratio=max_ratio,
+        constraints=constraints,
+        tau=float(tau),
+        notes=notes,
+    )
+
+
+# ---------------------------------------------------------------------------
+# Pareto front and stability boundary
+
+
+@dataclass
+class ParetoFront:
+    """Comfort vs road holding of a law over its gains at one delay.
+
+    Attributes
+    ----------
+    semiactive : list of Evaluation
+        The law with its semi-active damper (empty for an ideal-only request).
+    ideal : list of Evaluation
+        The ideal (linear) law at the same gains (empty for switching laws).
+    front : list of Evaluation
+        Non-dominated stable settings (lower ``a_w`` and lower RMS tire-load ratio), of both.
+    stability_boundary : list of float
+        Gains [N*s/m] where the ideal law changes stability at ``tau``.
+    paper : Evaluation
+    tau : float
+    """
+
+    semiactive: list[Evaluation]
+    ideal: list[Evaluation]
+    front: list[Evaluation]
+    stability_boundary: list[float]
+    paper: Evaluation
+    tau: float
+
+    def to_dict(self) -> dict:
+        def rows(evs):
+            return [
+                {
+                    "gain": e.law.gain,
+                    "weighted_rms_body_acceleration": e.comfort,
+                    "rms_tire_load_ratio": e.rms_tire_load_ratio,
+                    "linear_stable": e.linear_stable,
+                    "diverged": e.diverged,
+                }
+                for e in evs
+            ]
+
+        return {
+            "tau_s": self.tau,
+            "semiactive": rows(self.semiactive),
+            "ideal": rows(self.ideal),
+            "front": rows(self.front),
+            "stability_boundary_gain": list(self.stability_boundary),
+            "paper": self.paper.to_dict(),
+        }
+
+
+def _non_dominated(evs: list[Evaluation]) -> list[Evaluation]:
+    pts = [e for e in evs if e.stable_enough()]
+    out = []
+    for e in pts:
+        dominated = any(
+            o.comfort <= e.comfort
+            and o.rms_tire_load_ratio <= e.rms_tire_load_ratio
+            and (o.comfort < e.comfort or o.rms_tire_load_ratio < e.rms_tire_load_ratio)
+            for o in pts
+        )
+        if not dominated:
+            out.append(e)
+    return sorted(out, key=lambda e: e.comfort)
+
+
+def _stability_boundary(car, law, tau, gains) -> list[float]:
+    """Gains where the ideal law's stability at ``tau`` flips (bisection between grid points)."""
+    if not law.linear_law:
+        return []
+
+    def stable(g):
+        return bool(_linear_stable(car, law.ideal().with_gain(g), tau))
+
+    flags = [stable(g) for g in gains]
+    out = []
+    for i in range(len(gains) - 1):
+        if flags[i] != flags[i + 1]:
+            a, b = gains[i], gains[i + 1]
+            for _ in range(40):
+                m = 0.5 * (a + b)
+                if stable(m) == flags[i]:
+                    a = m
+                else:
+                    b = m
+            out.append(0.5 * (a + b))
+    return out
+
+
+def pareto_front(
+    car: QuarterCar,
+    law: ControlLaw,
+    tau: float,
+    road: Road,
+    duration: float,
+    gains: Sequence[float],
+    *,
+    workers: int | None = None,
+) -> ParetoFront:
+    """Comfort ``a_w`` vs RMS tire-load ratio over ``gains`` [N*s/m] at delay ``tau`` [s]."""
+    workers = int(workers or os.cpu_count() or 1)
+    gains = [float(g) for g in gains]
+    semi = replace(law, semiactive=True) if law.linear_law else law
+    evs_semi = _map(lambda g: evaluate(car, semi.with_gain(g), tau, road, duration), gains, workers)
+    evs_ideal = (
+        _map(lambda g: evaluate(car, law.ideal().with_gain(g), tau, road, duration), gains, workers)
+        if law.linear_law
+        else []
+    )
+    paper = evaluate(car, ConstantDamping(cr=car.adjustable_damping), tau, road, duration)
+    return ParetoFront(
+        semiactive=evs_semi,
+        ideal=evs_ideal,
+        front=_non_dominated(evs_semi + evs_ideal),
+        stability_boundary=_stability_boundary(car, law, tau, gains),
+        paper=paper,
+        tau=float(tau),
+    )
+
+
+# ---------------------------------------------------------------------------
+# does a well-chosen delay improve comfort?
+
+
+@dataclass
+class DelayStudy:
+    """``a_w`` of one setting over delays (the paper's claim, as numbers).
+
+    Attributes
+    ----------
+    law : ControlLaw
+    taus : ndarray
+        [s].
+    comfort : ndarray
+        ``a_w`` [m/s^2] (NaN where the run diverged).
+    stable : ndarray of bool or None
+        Exact stability of the ideal law at each delay (None for switching laws).
+    best_tau : float
+        Delay with the lowest ``a_w`` among stable, non-diverged runs [s].
+    improvement_over_zero_delay : float
+        ``1 - a_w(best_tau) / a_w(0)`` (the first delay of ``taus`` if 0 is not in it).
+    caveat : str
+    """
+
+    law: ControlLaw
+    taus: np.ndarray
+    comfort: np.ndarray
+    stable: np.ndarray | None
+    best_tau: float
+    improvement_over_zero_delay: float
+    caveat: str = (
+        "the delay is a property of the sensor, controller and valve, rarely a design "
+        "choice; a delay that helps one road and speed may not help another, and it "
+        "narrows the stability margin"
+    )
+
+    def to_dict(self) -> dict:
+        return {
+            "law": self.law.to_dict(),
+            "taus_s": self.taus.tolist(),
+            "weighted_rms_body_acceleration": [
+                None if not np.isfinite(v) else float(v) for v in self.comfort
+            ],
+            "stable": None if self.stable is None else self.stable.tolist(),
+            "best_tau_s": self.best_tau,
+            "improvement_over_zero_delay": self.improvement_over_zero_delay,
+            "caveat": self.caveat,
+        }
+
+
+def comfort_vs_delay(
+    car: QuarterCar,
+    law: ControlLaw,
+    taus: Sequence[float],
+    road: Road,
+    duration: float,
+    *,
+    workers: int | None = None,
+) -> DelayStudy:
+    """``a_w`` of ``law`` over ``taus`` [s], with exact stability and the best delay."""
+    workers = int(workers or os.cpu_count() or 1)
+    t = np.asarray(taus, dtype=float)
+    evs = _map(lambda tau: evaluate(car, law, tau, road, duration), t, workers)
+    comfort = np.array([e.comfort if not e.diverged else np.nan for e in evs])
+    stable = None
+    ok = np.array([not e.diverged for e in evs])
+    if law.linear_law and not law.semiactive:
+        analysis = law_stability(car, law, max(float(t.max()), 1e-6)).analysis
+        stable = np.array([analysis.is_stable_at(float(v)) for v in t])
+        ok &= stable
+    if not np.any(ok):
+        return DelayStudy(law, t, comfort, stable, math.nan, math.nan)
+    masked = np.where(ok, comfort, np.inf)
+    best = int(np.argmin(masked))
+    return DelayStudy(law, t, comfort, stable, float(t[best]), 1.0 - masked[best] / comfort[0])

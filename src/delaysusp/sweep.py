@@ -1,0 +1,675 @@
+"""Grid sweeps of simulations over any two parameters, locally or on a Dask cluster, with resume.
+
+A :class:`SweepSpec` is two :class:`~delaysusp.grid.Axis` (``tau``, a
+:class:`~delaysusp.model.QuarterCar` field, or a control-law parameter of
+:mod:`delaysusp.control`: ``gain``, ``csky``, ``cgnd``, ``alpha``, ``cmin``,
+``cmax``; ``cr`` is the constant law's gain), a car, a control law, a road
+and a duration. Every grid point is one simulation
+(:func:`evaluate_case`, the same computation as
+:func:`~delaysusp.control.simulate_law` with its default step), reduced to
+the indices of :data:`INDEX_COLUMNS`.
+
+Executors
+---------
+``"local"``
+    A thread pool over all cores (the compiled kernel releases the GIL).
+``"dask"``
+    The same chunks as tasks on a ``distributed`` cluster: an existing one
+    (``scheduler="tcp://HOST:PORT"``) or a :class:`distributed.LocalCluster`.
+    Results are identical to the local run (same function, same inputs).
+
+Output and resume
+-----------------
+Rows are appended to the CSV as chunks finish, each row by one
+``os.write`` of a complete line on an ``O_APPEND`` descriptor, so a killed
+sweep (even ``kill -9``) leaves only complete rows, plus at most a partial
+last line if the kill hit inside the system call. ``fsync`` runs at most
+once a second and at the end (bounding what an OS crash could lose).
+``resume=True`` drops a trailing partial line, reads the finished points
+(matched by their exact axis values), checks the sidecar ``FILE.meta.json``
+against the spec, and computes only the rest: no duplicates, no recomputation.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import sys
+import time
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+
+from .comfort import weighted_rms_fast
+from .control import ConstantDamping, ControlLaw, law_step
+from .fileio import atomic_write_text
+from .grid import CONTROL_PARAMETER_UNITS, Axis
+from .integrate import DEFAULT_STATE_BOUND, integrate_dde, prepare_grid
+from .model import QuarterCar, quarter_car_dde
+from .roads import Road
+
+__all__ = [
+    "INDEX_COLUMNS",
+    "INDEX_UNITS",
+    "SweepSpec",
+    "SweepResult",
+    "evaluate_case",
+    "run_chunk",
+    "run_sweep",
+    "read_sweep",
+    "Executor",
+]
+
+Executor = Literal["local", "dask"]
+
+#: Columns after the two axis columns, in order.
+INDEX_COLUMNS = (
+    "rms_body_acceleration",
+    "rms_suspension_travel",
+    "rms_tire_load",
+    "diverged",
+    "peak_body_acceleration",
+    "peak_suspension_travel",
+    "peak_tire_load",
+    "diverged_at",
+    "weighted_rms_body_acceleration",
+    "tire_load_ratio",
+    "tire_load_peak_ratio",
+    "dt",
+)
+#: Units of the index columns (also written to the ``.meta.json`` sidecar).
+INDEX_UNITS = {
+    "rms_body_acceleration": "m/s^2",
+    "rms_suspension_travel": "m",
+    "rms_tire_load": "N",
+    "diverged": "0/1",
+    "peak_body_acceleration": "m/s^2",
+    "peak_suspension_travel": "m",
+    "peak_tire_load": "N",
+    "diverged_at": "s (empty: did not diverge)",
+    "weighted_rms_body_acceleration": "m/s^2 (ISO 2631-1 W_k)",
+    "tire_load_ratio": "1 (RMS dynamic / static load)",
+    "tire_load_peak_ratio": "1 (peak dynamic / static load)",
+    "dt": "s",
+}
+_FSYNC_INTERVAL = 1.0  # [s]
+
+
+# ---------------------------------------------------------------------------
+# one grid point
+
+
+def evaluate_case(
+    car: QuarterCar,
+    law: ControlLaw,
+    tau: float,
+    road: Road,
+    duration: float,
+    dt: float | None = None,
+    *,
+    state_bound: float = DEFAULT_STATE_BOUND,
+    grids: dict | None = None,
+) -> dict[str, float]:
+    """Simulate one case and return the values of :data:`INDEX_COLUMNS`.
+
+    Parameters
+    ----------
+    car : QuarterCar
+        Parameters [SI]; its ``c_r`` is replaced by ``law``.
+    law : ControlLaw
+        Law through the delayed damper.
+    tau : float
+        Delay [s].
+    road : Road
+    duration : float
+        [s].
+    dt : float, optional
+        Step [s] (default :func:`~delaysusp.control.law_step`, as ``simulate_law``).
+    state_bound : float
+        Divergence threshold [m, m/s].
+    grids : dict, optional
+        Cache of node grids keyed by ``(tau, dt)`` (reused within a chunk).
+    """
+    tau = float(tau)
+    h = float(dt) if dt is not None else law_step(car, law, tau, road.max_frequency, duration)
+    key = (tau, h)
+    grid = grids.get(key) if grids is not None else None
+    if grid is None:
+        grid = prepare_grid(road.displacement, 1, duration, h, tau, road.breakpoints(duration))
+        if grids is not None:
+            grids[key] = grid
+    traj = integrate_dde(
+        quarter_car_dde(car.with_adjustable_damping(0.0)),
+        tau,
+        road.displacement,
+        duration,
+        h,
+        force_law=law.force_law(car),
+        state_bound=state_bound,
+        store=True,
+        grid=grid,
+    )
+    rms, peak = traj.rms, traj.peak
+    idx = traj.uniform[traj.uniform <= traj.steps]
+    acc = traj.y[idx, 0]
+    weighted = weighted_rms_fast(acc, traj.h) if acc.size >= 2 else math.nan
+    static = car.static_tire_load
+    return {
+        "rms_body_acceleration": float(rms[0]),
+        "rms_suspension_travel": float(rms[1]),
+        "rms_tire_load": float(rms[2]),
+        "diverged": bool(traj.diverged),
+        "peak_body_acceleration": float(peak[0]),
+        "peak_suspension_travel": float(peak[1]),
+        "peak_tire_load": float(peak[2]),
+        "diverged_at": traj.diverged_at,
+        "weighted_rms_body_acceleration": weighted,
+        "tire_load_ratio": float(rms[2]) / static,
+        "tire_load_peak_ratio": float(peak[2]) / static,
+        "dt": traj.h,
+    }
+
+
+# ---------------------------------------------------------------------------
+# the spec
+
+
+def _apply(parameter: str, value: float, car: QuarterCar, law: ControlLaw, tau: float):
+    """Put one axis value into (car, law, tau)."""
+    if parameter == "tau":
+        return car, law, float(value)
+    if parameter == "adjustable_damping":
+        if not isinstance(law, ConstantDamping):
+            raise ValueError(f"axis cr applies to the constant law only, not {law.name}")
+        return car, law.with_gain(value), tau
+    if parameter in CONTROL_PARAMETER_UNITS:
+        return car, law.with_parameter(parameter, value), tau
+    return replace(car, **{parameter: float(value)}), law, tau
+
+
+@dataclass(frozen=True, eq=False)
+class SweepSpec:
+    """A two-axis grid of simulations.
+
+    Parameters
+    ----------
+    x, y : Axis
+        The axes (:func:`~delaysusp.grid.parse_axis` with ``control=True``);
+        point ``k = i * len(y) + j`` has ``x.values[i]``, ``y.values[j]``.
+    car : QuarterCar
+        Values of the car parameters not on an axis [SI].
+    law : ControlLaw
+        Control law (parameters not on an axis).
+    road : Road
+    duration : float
+        Simulated time [s].
+    tau : float
+        Delay [s] when neither axis is ``tau``.
+    dt : float, optional
+        Fixed step [s]; default per point (:func:`~delaysusp.control.law_step`).
+    state_bound : float
+        Divergence threshold [m, m/s].
+    """
+
+    x: Axis
+    y: Axis
+    car: QuarterCar
+    law: ControlLaw
+    road: Road
+    duration: float
+    tau: float = 0.0
+    dt: float | None = None
+    state_bound: float = DEFAULT_STATE_BOUND
+
+    def __post_init__(self) -> None:
+        if self.x.parameter == self.y.parameter:
+            raise ValueError(f"both axes are {self.x.parameter}; choose two different parameters")
+        if self.x.name == self.y.name:
+            raise ValueError(f"both axes are named {self.x.name!r}")
+        if not (math.isfinite(self.duration) and self.duration > 0):
+            raise ValueError(f"duration must be finite and > 0 [s], got {self.duration!r}")
+        if not (math.isfinite(self.tau) and self.tau >= 0):
+            raise ValueError(f"tau must be finite and >= 0 [s], got {self.tau!r}")
+        if self.dt is not None and not (math.isfinite(self.dt) and self.dt > 0):
+            raise ValueError(f"dt must be finite and > 0 [s], got {self.dt!r}")
+        # every corner must build (bad parameter for the law, alpha > 1, c_max < c_min, ...)
+        for xv in (self.x.start, self.x.stop):
+            for yv in (self.y.start, self.y.stop):
+                self._case(xv, yv)
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        """``(len(x), len(y))``."""
+        return (self.x.count, self.y.count)
+
+    @property
+    def size(self) -> int:
+        """Number of grid points."""
+        return self.x.count * self.y.count
+
+    @property
+    def columns(self) -> list[str]:
+        """CSV header: axis names, then :data:`INDEX_COLUMNS`."""
+        return [self.x.name, self.y.name, *INDEX_COLUMNS]
+
+    def point(self, k: int) -> tuple[float, float]:
+        """Axis values of point ``k``."""
+        i, j = divmod(int(k), self.y.count)
+        return float(self.x.values[i]), float(self.y.values[j])
+
+    def _case(self, xv: float, yv: float):
+        car, law, tau = _apply(self.x.parameter, xv, self.car, self.law, self.tau)
+        return _apply(self.y.parameter, yv, car, law, tau)
+
+    def case(self, k: int) -> tuple[QuarterCar, ControlLaw, float]:
+        """``(car, law, tau)`` of point ``k``."""
+        return self._case(*self.point(k))
+
+    def to_dict(self) -> dict:
+        """JSON-ready description (also the resume check)."""
+        return {
+            "x": self.x.to_dict(),
+            "y": self.y.to_dict(),
+            "model": self.car.to_dict(),
+            "law": self.law.to_dict(),
+            "road": self.road.to_dict(),
+            "duration_s": self.duration,
+            "tau_s": self.tau,
+            "dt_s": self.dt,
+            "state_bound": self.state_bound,
+            "columns": self.columns,
+            "units": INDEX_UNITS,
+        }
+
+
+def run_chunk(spec: SweepSpec, ks: Sequence[int]) -> list[tuple[int, dict[str, float]]]:
+    """Evaluate the points ``ks`` of ``spec`` (the task of both executors)."""
+    grids: dict = {}
+    out = []
+    for k in ks:
+        car, law, tau = spec.case(k)
+        out.append(
+            (
+                int(k),
+                evaluate_case(
+                    car,
+                    law,
+                    tau,
+                    spec.road,
+                    spec.duration,
+                    spec.dt,
+                    state_bound=spec.state_bound,
+                    grids=grids,
+                ),
+            )
+        )
+    return out
+
+
+# ---------------------------------------------------------------------------
+# CSV rows
+
+
+def _fmt(value) -> str:
+    if value is None:
+        return ""
+    if isinstance(value, (bool, np.bool_)):
+        return "1" if value else "0"
+    return repr(float(value))
+
+
+def _row(spec: SweepSpec, k: int, values: dict) -> str:
+    xv, yv = spec.point(k)
+    return ",".join([repr(xv), repr(yv), *(_fmt(values[c]) for c in INDEX_COLUMNS)]) + "\n"
+
+
+def _parse(fields_: list[str]) -> dict:
+    out: dict = {}
+    for name, text in zip(INDEX_COLUMNS, fields_, strict=True):
+        if name == "diverged":
+            out[name] = text == "1"
+        elif name == "diverged_at":
+            out[name] = float(text) if text else None
+        else:
+            out[name] = float(text)
+    return out
+
+
+def _meta_path(path: Path) -> Path:
+    return path.with_name(path.name + ".meta.json")
+
+
+def _read_rows(path: Path, spec: SweepSpec, *, repair: bool) -> dict[int, dict]:
+    """Finished rows of a sweep CSV keyed by point index; drop a torn last line if ``repair``."""
+    data = path.read_bytes()
+    if data and not data.endswith(b"\n"):
+        cut = data.rfind(b"\n") + 1
+        if repair:
+            os.truncate(path, cut)
+        data = data[:cut]
+    lines = data.decode("utf-8").splitlines()
+    header = spec.columns
+    if not lines:
+        return {}
+    if lines[0].split(",") != header:
+        raise ValueError(
+            f"{path}: header {lines[0]!r} does not match this sweep ({','.join(header)})"
+        )
+    index = {spec.point(k): k for k in range(spec.size)}
+    rows: dict[int, dict] = {}
+    for n, line in enumerate(lines[1:], start=2):
+        parts = line.split(",")
+        if len(parts) != len(header):
+            raise ValueError(f"{path}:{n}: expected {len(header)} fields, got {len(parts)}")
+        key = (float(parts[0]), float(parts[1]))
+        k = index.get(key)
+        if k is None:
+            raise ValueError(f"{path}:{n}: point {key} is not on this sweep's grid")
+        rows.setdefault(k, _parse(parts[2:]))
+    return rows
+
+
+class _RowWriter:
+    """Append complete lines with one ``os.write`` each; fsync at most every second."""
+
+    def __init__(self, path: Path, header: str | None) -> None:
+        flags = os.O_WRONLY | os.O_APPEND | os.O_CREAT
+        self.fd = os.open(path, flags, 0o644)
+        self.last_sync = time.monotonic()
+        if header is not None:
+            self.write(header)
+            os.fsync(self.fd)
+
+    def write(self, line: str) -> None:
+        data = line.encode("utf-8")
+        written = os.write(self.fd, data)
+        if written != len(data):  # regular files do not short-write short lines; be safe
+            raise OSError(f"short write ({written} of {len(data)} bytes)")
+        now = time.monotonic()
+        if now - self.last_sync >= _FSYNC_INTERVAL:
+            os.fsync(self.fd)
+            self.last_sync = now
+
+    def close(self) -> None:
+        os.fsync(self.fd)
+        os.close(self.fd)
+
+
+# ---------------------------------------------------------------------------
+# results
+
+
+@dataclass
+class SweepResult:
+    """Values of a finished (or partly finished) sweep on its grid.
+
+    Attributes
+    ----------
+    spec : SweepSpec
+    values : dict of str -> ndarray, shape (len(x), len(y))
+        Every column of :data:`INDEX_COLUMNS` (NaN where not computed;
+        ``diverged`` as float 0/1, ``diverged_at`` NaN where it did not diverge).
+    computed : int
+        Points simulated in this run.
+    reused : int
+        Points read back from the file (resume).
+    elapsed : float
+        Wall time of this run [s].
+    executor : str
+    workers : int
+    path : str or None
+    """
+
+    spec: SweepSpec
+    values: dict[str, np.ndarray]
+    computed: int
+    reused: int
+    elapsed: float
+    executor: str = "local"
+    workers: int = 1
+    path: str | None = None
+    notes: list[str] = field(default_factory=list)
+
+    @property
+    def complete(self) -> bool:
+        """Every point has a value."""
+        return bool(np.all(np.isfinite(self.values["dt"])))
+
+    @property
+    def simulations_per_second(self) -> float:
+        """Points computed in this run per wall second."""
+        return self.computed / self.elapsed if self.elapsed > 0 else math.nan
+
+    def to_dict(self) -> dict:
+        return {
+            "spec": self.spec.to_dict(),
+            "points": self.spec.size,
+            "computed": self.computed,
+            "reused": self.reused,
+            "elapsed_s": self.elapsed,
+            "simulations_per_second": self.simulations_per_second,
+            "executor": self.executor,
+            "workers": self.workers,
+            "path": self.path,
+            "complete": self.complete,
+            "diverged": int(np.nansum(self.values["diverged"])),
+            "notes": list(self.notes),
+        }
+
+
+def _to_arrays(spec: SweepSpec, rows: dict[int, dict]) -> dict[str, np.ndarray]:
+    out = {c: np.full(spec.shape, np.nan) for c in INDEX_COLUMNS}
+    for k, v in rows.items():
+        i, j = divmod(k, spec.y.count)
+        for c in INDEX_COLUMNS:
+            val = v[c]
+            out[c][i, j] = math.nan if val is None else float(val)
+    return out
+
+
+def read_sweep(path: str | Path, spec: SweepSpec) -> SweepResult:
+    """Read a sweep CSV written by :func:`run_sweep` onto ``spec``'s grid (no repair)."""
+    path = Path(path)
+    rows = _read_rows(path, spec, repair=False)
+    return SweepResult(spec, _to_arrays(spec, rows), 0, len(rows), 0.0, path=str(path))
+
+
+# ---------------------------------------------------------------------------
+# running
+
+
+def _chunks(ks: list[int], size: int) -> list[list[int]]:
+    return [ks[i : i + size] for i in range(0, len(ks), size)]
+
+
+def _local(spec, chunks, workers) -> Iterable[list]:
+    from concurrent.futures import ThreadPoolExecutor, as_completed
+
+    if workers == 1:
+        for c in chunks:
+            yield run_chunk(spec, c)
+        return
+    with ThreadPoolExecutor(max_workers=workers) as pool:
+        futures = [pool.submit(run_chunk, spec, c) for c in chunks]
+        try:
+            for fut in as_completed(futures):
+                yield fut.result()
+        finally:
+            for fut in futures:
+                fut.cancel()
+
+
+def _dask(spec, chunks, workers, scheduler) -> Iterable[list]:
+    try:
+        from distributed import Client, LocalCluster, as_completed
+    except ImportError:  # pragma: no cover - exercised without the extra
+        raise ImportError(
+            "the dask executor needs the optional extra: pip install 'delaysusp[dask]'"
+        ) from None
+    cluster = None
+    if scheduler:
+        client = Client(scheduler)
+    else:
+        cluster = LocalCluster(
+            n_workers=workers,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=None,
+        )
+        client = Client(cluster)
+    try:
+        remote_spec = client.scatter(spec, broadcast=True)
+        futures = client.map(run_chunk, [remote_spec] * len(chunks), chunks, pure=False)
+        for _fut, rows in as_completed(futures, with_results=True):
+            yield rows
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def run_sweep(
+    spec: SweepSpec,
+    out: str | Path | None = None,
+    *,
+    executor: Executor = "local",
+    workers: int | None = None,
+    scheduler: str | None = None,
+    chunk: int | None = None,
+    resume: bool = False,
+    overwrite: bool = False,
+    quiet: bool = True,
+    on_rows: Callable[[int], None] | None = None,
+) -> SweepResult:
+    """Run every (remaining) grid point of ``spec``, appending rows to ``out`` as they finish.
+
+    Parameters
+    ----------
+    spec : SweepSpec
+    out : path, optional
+        CSV file (rows in completion order; :func:`read_sweep` puts them on the grid).
+    executor : {"local", "dask"}
+        Thread pool on this machine, or a Dask cluster.
+    workers : int, optional
+        Threads (local) or LocalCluster worker processes (dask); default all cores.
+    scheduler : str, optional
+        ``tcp://HOST:PORT`` of an existing Dask scheduler (dask executor only).
+    chunk : int, optional
+        Points per task (default: about 8 tasks per worker, at most 64 points).
+    resume : bool
+        Continue ``out``: keep its finished points, compute the rest.
+    overwrite : bool
+        Start ``out`` afresh if it exists.
+    quiet : bool
+        No progress bar (stderr, with ETA).
+    on_rows : callable, optional
+        Called with the number of rows written so far after each chunk (tests, GUIs).
+
+    Returns
+    -------
+    SweepResult
+
+    Raises
+    ------
+    FileExistsError
+        ``out`` exists and neither ``resume`` nor ``overwrite`` is set.
+    ValueError
+        ``resume`` on a file of another sweep.
+    """
+    if executor not in ("local", "dask"):
+        raise ValueError(f"executor must be 'local' or 'dask', got {executor!r}")
+    if scheduler and executor != "dask":
+        raise ValueError("scheduler needs executor='dask'")
+    if resume and overwrite:
+        raise ValueError("choose resume or overwrite, not both")
+    nworkers = int(workers or os.cpu_count() or 1)
+    if nworkers < 1:
+        raise ValueError(f"workers must be >= 1, got {workers!r}")
+    t0 = time.perf_counter()
+    done: dict[int, dict] = {}
+    writer = None
+    path = Path(out) if out is not None else None
+    notes: list[str] = []
+    meta = spec.to_dict()
+    if path is not None:
+        exists = path.exists() and path.stat().st_size > 0
+        if exists and not (resume or overwrite):
+            raise FileExistsError(
+                f"{path} exists; use resume to continue it or overwrite to start again"
+            )
+        if resume and exists:
+            mp = _meta_path(path)
+            if mp.exists():
+                saved = json.loads(mp.read_text(encoding="utf-8"))
+                if saved != json.loads(json.dumps(meta)):
+                    diff = sorted(
+                        k for k in meta if saved.get(k) != json.loads(json.dumps(meta[k]))
+                    )
+                    raise ValueError(
+                        f"{path} belongs to another sweep (differs in: {', '.join(diff)})"
+                    )
+            else:
+                notes.append(f"no {mp.name}: only the header and grid were checked")
+            done = _read_rows(path, spec, repair=True)
+            header = None if path.read_bytes() else ",".join(spec.columns) + "\n"
+        else:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            if path.exists():
+                os.truncate(path, 0)
+            header = ",".join(spec.columns) + "\n"
+        atomic_write_text(_meta_path(path), json.dumps(meta, indent=2) + "\n")
+        writer = _RowWriter(path, header)
+    pending = [k for k in range(spec.size) if k not in done]
+    if chunk is None:
+        chunk = max(1, min(64, math.ceil(len(pending) / (8 * nworkers)))) if pending else 1
+    chunks = _chunks(pending, int(chunk))
+    rows = dict(done)
+    bar = None
+    if not quiet:
+        from tqdm import tqdm
+
+        bar = tqdm(
+            total=spec.size,
+            initial=len(done),
+            desc="sweep",
+            unit="sim",
+            file=sys.stderr,
+            dynamic_ncols=True,
+            leave=False,
+        )
+    try:
+        if pending:
+            stream = (
+                _local(spec, chunks, nworkers)
+                if executor == "local"
+                else _dask(spec, chunks, nworkers, scheduler)
+            )
+            for result in stream:
+                for k, values in result:
+                    if writer is not None:
+                        writer.write(_row(spec, k, values))
+                    rows[k] = values
+                if bar is not None:
+                    bar.update(len(result))
+                if on_rows is not None:
+                    on_rows(len(rows))
+    finally:
+        if bar is not None:
+            bar.close()
+        if writer is not None:
+            writer.close()
+    return SweepResult(
+        spec=spec,
+        values=_to_arrays(spec, rows),
+        computed=len(rows) - len(done),
+        reused=len(done),
+        elapsed=time.perf_counter() - t0,
+        executor=executor,
+        workers=nworkers,
+        path=str(path) if path is not None else None,
+        notes=notes,
+    )
