@@ -367,6 +367,10 @@ def design(
     best_const, const_evals = _optimise(
         car, paper_law, tau, road, duration, 0.0, 3000.0, limits, stat, grid, workers, None
     )
+    if paper.feasible(max_travel, max_ratio) and (
+        best_const is None or paper.comfort < best_const.comfort
+    ):
+        best_const = paper  # the grid may miss the paper's own value
     if best is None:
         notes.append("no feasible setting of the law within the limits")
     return DesignResult(

@@ -40,15 +40,16 @@ import time
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
+from types import SimpleNamespace
 from typing import Literal
 
 import numpy as np
 
 from .comfort import weighted_rms_fast
-from .control import ConstantDamping, ControlLaw, law_step
+from .control import ConstantDamping, ControlLaw, force_vector
 from .fileio import atomic_write_text
 from .grid import CONTROL_PARAMETER_UNITS, Axis
-from .integrate import DEFAULT_STATE_BOUND, integrate_dde, prepare_grid
+from .integrate import DEFAULT_STATE_BOUND, default_step, integrate_dde, prepare_grid
 from .model import QuarterCar, quarter_car_dde
 from .roads import Road
 
@@ -135,7 +136,16 @@ def evaluate_case(
         Cache of node grids keyed by ``(tau, dt)`` (reused within a chunk).
     """
     tau = float(tau)
-    h = float(dt) if dt is not None else law_step(car, law, tau, road.max_frequency, duration)
+    cache = grids if grids is not None else {}
+    base = cache.get(("dde", car))
+    if base is None:
+        base = cache[("dde", car)] = quarter_car_dde(car.with_adjustable_damping(0.0))
+    if dt is not None:
+        h = float(dt)
+    else:  # law_step without building LinearDDE objects (same matrices, same step)
+        stiff = law.stiffest()
+        modes = SimpleNamespace(A=base.A, B=np.outer(force_vector(car), stiff.demand_gains()))
+        h = default_step(modes, tau, road.max_frequency, duration)
     key = (tau, h)
     grid = grids.get(key) if grids is not None else None
     if grid is None:
@@ -143,7 +153,7 @@ def evaluate_case(
         if grids is not None:
             grids[key] = grid
     traj = integrate_dde(
-        quarter_car_dde(car.with_adjustable_damping(0.0)),
+        base,
         tau,
         road.displacement,
         duration,

@@ -1,0 +1,130 @@
+"""CLI: sweep killed with SIGKILL then resumed equals an uninterrupted run; control and design."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from delaysusp.cli import main
+
+SRC = str(Path(__file__).resolve().parents[1] / "src")
+ARGS = ["sweep", "--x", "cr:600:1500:16", "--y", "tau:0:0.06:16", "--duration", "8"]
+
+
+def _rows(path: Path) -> list[str]:
+    return path.read_text().splitlines()
+
+
+def test_sweep_killed_then_resumed_equals_uninterrupted(tmp_path, capsys):
+    killed = tmp_path / "killed.csv"
+    env = {**os.environ, "PYTHONPATH": SRC}
+    cmd = [sys.executable, "-m", "delaysusp", *ARGS, "--out", str(killed), "--workers", "1",
+           "--chunk", "1", "--quiet"]  # fmt: skip
+    proc = subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline:
+        if killed.exists() and killed.read_bytes().count(b"\n") >= 12:
+            break
+        if proc.poll() is not None:
+            pytest.fail(f"sweep ended before the kill: {proc.stderr.read().decode()}")
+        time.sleep(0.01)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait(timeout=30)
+    assert proc.returncode == -signal.SIGKILL
+    partial = killed.read_bytes().count(b"\n") - 1
+    assert 11 <= partial < 256
+    assert main([*ARGS, "--out", str(killed), "--resume", "--quiet", "--json"]) == 0
+    info = json.loads(capsys.readouterr().out)
+    assert info["reused"] >= partial - 0 and info["computed"] == 256 - info["reused"]
+    full = tmp_path / "full.csv"
+    assert main([*ARGS, "--out", str(full), "--quiet", "--json"]) == 0
+    capsys.readouterr()
+    a, b = _rows(killed), _rows(full)
+    assert a[0] == b[0] and len(a) == len(b) == 257
+    assert len(set(a[1:])) == 256  # no duplicates
+    assert sorted(a[1:]) == sorted(b[1:])  # identical values, only the order differs
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["sweep", "--x", "foo:0:1:3", "--y", "tau:0:0.1:3", "--out", "{d}/a.csv"], "unknown"),
+        (["sweep", "--x", "cr:0:1:3", "--y", "cr:0:1:3", "--out", "{d}/a.csv"], "both axes"),
+        (
+            [
+                "sweep",
+                "--x",
+                "gain:0:1:3",
+                "--y",
+                "tau:0:0.1:3",
+                "--out",
+                "{d}/a.csv",
+                "--scheduler",
+                "tcp://127.0.0.1:1",
+            ],
+            "needs --executor dask",
+        ),  # fmt: skip
+        (
+            [
+                "sweep",
+                "--law",
+                "skyhook",
+                "--x",
+                "cr:0:1:3",
+                "--y",
+                "tau:0:0.1:3",
+                "--out",
+                "{d}/a.csv",
+            ],
+            "constant law",
+        ),  # fmt: skip
+        (["control", "--law", "hybrid", "--alpha", "2"], "alpha"),
+        (["design", "--max-travel", "-1"], "out of range"),
+    ],
+)
+def test_bad_input_is_one_line_exit_2(tmp_path, capsys, argv, message):
+    argv = [a.replace("{d}", str(tmp_path)) for a in argv]
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert message in err and len(err.splitlines()) == 1
+
+
+def test_existing_output_needs_resume_or_overwrite(tmp_path, capsys):
+    argv = ["sweep", "--x", "cr:600:900:2", "--y", "tau:0:0.02:2", "--duration", "1",
+            "--out", str(tmp_path / "s.csv"), "--quiet"]  # fmt: skip
+    assert main(argv) == 0
+    assert main(argv) == 2
+    assert "use resume" in capsys.readouterr().err
+    assert main([*argv, "--overwrite"]) == 0
+
+
+def test_control_compare_and_chart(tmp_path, capsys):
+    assert main(["control", "--tau", "0.02", "--duration", "2", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    names = [row["law"]["law"] for row in out["laws"]]
+    assert names == ["constant", "skyhook", "onoff-skyhook", "groundhook", "hybrid"]
+    ground = out["laws"][3]
+    assert ground["stable_at_tau"] is False  # critical delay 19.7 ms at c_gnd = 2000
+    assert ground["semiactive"]["diverged"] is False
+    png = tmp_path / "chart.png"
+    assert main(["control", "--law", "skyhook", "--chart-gain", "gain:0:4000:9",
+                 "--chart-tau", "tau:0:0.2:9", "--plot", str(png)]) == 0  # fmt: skip
+    assert png.stat().st_size > 1000
+    assert "delay-independent gains: [0, 902.5" in capsys.readouterr().out
+
+
+def test_design_command_with_figure(tmp_path, capsys):
+    png = tmp_path / "pareto.png"
+    argv = ["design", "--law", "skyhook", "--tau", "0.02", "--road", "iso8608", "--duration",
+            "3", "--grid", "5", "--plot", str(png)]  # fmt: skip
+    assert main(argv) == 0
+    text = capsys.readouterr().out
+    assert "recommended" in text and "improvement over the paper setting" in text
+    assert png.stat().st_size > 1000

@@ -1,0 +1,73 @@
+"""Delay-aware design: improves on the paper's constant c_r under the same limits; Pareto front."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from delaysusp.control import ConstantDamping, Skyhook, law_stability, simulate_law
+from delaysusp.design import comfort_vs_delay, design, evaluate, pareto_front
+from delaysusp.model import PAPER_TABLE2
+from delaysusp.roads import KMH, ISO8608Road, SpeedBump
+
+CAR = PAPER_TABLE2
+ROAD = ISO8608Road("C", 50 * KMH, 0)
+
+
+def test_design_beats_the_paper_setting_under_the_same_limits():
+    res = design(CAR, Skyhook(), 0.02, ROAD, 4.0, grid=9)
+    assert res.best is not None
+    # the same limits as the paper setting (it is feasible), and the design satisfies them
+    assert res.paper.feasible(res.max_travel, res.max_tire_load_ratio)
+    assert res.best.travel <= res.max_travel * (1 + 1e-9)
+    assert res.best.tire_load_ratio <= res.max_tire_load_ratio * (1 + 1e-9)
+    assert res.best.comfort < 0.95 * res.paper.comfort
+    assert res.improvement_over_paper > 0.05
+    # independent re-evaluation of the recommended setting
+    r = simulate_law(CAR, res.best.law, 0.02, ROAD, 4.0)
+    from delaysusp.comfort import weighted_rms
+
+    assert weighted_rms(r.signals["body_acceleration"], r.dt) == pytest.approx(
+        res.best.comfort, rel=1e-4
+    )
+    assert r.rms["suspension_travel"] == pytest.approx(res.best.travel, rel=1e-12)
+    d = res.to_dict()
+    assert d["best"]["law"]["law"] == "skyhook" and math.isfinite(d["improvement_over_paper"])
+
+
+def test_best_constant_is_no_worse_than_the_paper_value():
+    res = design(CAR, ConstantDamping(cr=800.0, semiactive=True), 0.02, ROAD, 3.0, grid=7)
+    assert res.best_constant is not None
+    assert res.best_constant.comfort <= res.paper.comfort * (1 + 1e-9)
+
+
+def test_pareto_front_and_stability_boundary():
+    tau = 0.03
+    gains = np.linspace(200.0, 2400.0, 12)
+    front = pareto_front(CAR, ConstantDamping(cr=800.0), tau, SpeedBump(), 3.0, gains)
+    assert front.front
+    for e in front.front:  # non-dominated among the stable settings
+        for o in front.semiactive + front.ideal:
+            if o.stable_enough():
+                assert not (o.comfort < e.comfort and o.rms_tire_load_ratio < e.rms_tire_load_ratio)
+    assert len(front.stability_boundary) >= 1
+    g = front.stability_boundary[0]
+    lo = law_stability(CAR, ConstantDamping(cr=g * 0.999), 0.1).analysis.is_stable_at(tau)
+    hi = law_stability(CAR, ConstantDamping(cr=g * 1.001), 0.1).analysis.is_stable_at(tau)
+    assert lo != hi
+    assert any(not e.stable_enough() for e in front.ideal)
+    assert all(e.stable_enough() for e in front.semiactive)  # passive: never unstable
+
+
+def test_comfort_vs_delay_reports_a_stable_best_delay():
+    taus = np.linspace(0.0, 0.04, 9)
+    st = comfort_vs_delay(CAR, ConstantDamping(cr=1300.0), taus, SpeedBump(), 3.0)
+    assert st.stable is not None and not st.stable.all()
+    i = int(np.flatnonzero(taus == st.best_tau)[0])
+    assert st.stable[i]
+    e = evaluate(CAR, ConstantDamping(cr=1300.0), st.best_tau, SpeedBump(), 3.0)
+    assert e.comfort == pytest.approx(st.comfort[i], rel=1e-12)
+    assert st.improvement_over_zero_delay == pytest.approx(1 - st.comfort[i] / st.comfort[0])
+    assert "rarely a design choice" in st.caveat
