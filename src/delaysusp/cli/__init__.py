@@ -23,6 +23,9 @@ COMMANDS = {
     "simulate": "simulate_cmd",
     "timefreq": "timefreq_cmd",
     "response": "response_cmd",
+    "control": "control_cmd",
+    "sweep": "sweep_cmd",
+    "design": "design_cmd",
     "reproduce": "reproduce_cmd",
 }
 
