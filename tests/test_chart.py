@@ -5,14 +5,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
-from hypothesis import strategies as st
 
-from delaysusp import PAPER_TABLE2, QuarterCar
+from delaysusp import PAPER_TABLE2
 from delaysusp.chart import stability_chart
 from delaysusp.grid import parse_axis
 from delaysusp.model import quarter_car_dde
 from delaysusp.roots import count_unstable_roots
 from delaysusp.stability import quarter_car_stability
+
+from ._strategies import quarter_cars
 
 
 def test_every_stability_window_of_the_paper_case_is_on_the_chart():
@@ -52,15 +53,7 @@ def test_delay_independent_region_matches_exact_bound():
     assert np.all(chart.unstable_roots[:, inside] == 0)
 
 
-cars = st.builds(
-    QuarterCar,
-    sprung_mass=st.floats(200.0, 600.0),
-    unsprung_mass=st.floats(25.0, 70.0),
-    suspension_stiffness=st.floats(1.0e4, 6.0e4),
-    tire_stiffness=st.floats(1.5e5, 3.5e5),
-    base_damping=st.floats(300.0, 2500.0),
-    adjustable_damping=st.floats(0.0, 4000.0),
-)
+cars = quarter_cars()
 
 
 @settings(max_examples=6, deadline=None, suppress_health_check=[HealthCheck.too_slow])

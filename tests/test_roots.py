@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 from numpy.testing import assert_allclose
 from scipy.special import lambertw
 
-from delaysusp import PAPER_TABLE2, LinearDDE, QuarterCar, quarter_car_dde
+from delaysusp import PAPER_TABLE2, LinearDDE, quarter_car_dde
 from delaysusp.locus import root_locus
 from delaysusp.quasipoly import quarter_car_quasi_polynomial
 from delaysusp.roots import (
@@ -22,6 +22,8 @@ from delaysusp.roots import (
     rhp_radius,
 )
 from delaysusp.stability import quarter_car_stability
+
+from ._strategies import quarter_cars
 
 CAR_1300 = PAPER_TABLE2.with_adjustable_damping(1300.0)
 
@@ -151,15 +153,7 @@ def test_rhp_radius_bounds_unstable_roots():
 
 # --- spectral method vs the exact crossing analysis (stability.py) -------------------
 
-cars = st.builds(
-    QuarterCar,
-    sprung_mass=st.floats(200.0, 600.0),
-    unsprung_mass=st.floats(25.0, 70.0),
-    suspension_stiffness=st.floats(1.0e4, 6.0e4),
-    tire_stiffness=st.floats(1.5e5, 3.5e5),
-    base_damping=st.floats(300.0, 2500.0),
-    adjustable_damping=st.floats(0.0, 4000.0),
-)
+cars = quarter_cars()
 
 
 @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])

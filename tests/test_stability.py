@@ -17,6 +17,7 @@ from delaysusp.stability import (
 )
 
 from ._independent import rhp_zero_count
+from ._strategies import quarter_cars
 
 CR_UNSTABLE = 1300.0  # section 4 of the paper
 
@@ -172,14 +173,14 @@ def test_tau_max_must_be_positive():
         quarter_car_stability(PAPER_TABLE2, 0.0)
 
 
-cars = st.builds(
-    QuarterCar,
-    sprung_mass=st.floats(150, 800),
-    unsprung_mass=st.floats(20, 120),
-    suspension_stiffness=st.floats(1e4, 1e5),
-    tire_stiffness=st.floats(1e5, 6e5),
-    base_damping=st.floats(100, 4000),
-    adjustable_damping=st.floats(0, 8000),
+# wider than the other tests' cars: the exact analysis must hold well outside passenger cars
+cars = quarter_cars(
+    sprung_mass=(150, 800),
+    unsprung_mass=(20, 120),
+    suspension_stiffness=(1e4, 1e5),
+    tire_stiffness=(1e5, 6e5),
+    base_damping=(100, 4000),
+    adjustable_damping=(0, 8000),
 )
 
 
