@@ -136,9 +136,8 @@ def test_skyhook_force_sign_and_clipping_from_the_signals():
     at_max = np.isclose(F, 2500 * v, atol=1e-6 * scale) & (np.abs(v) > 1e-3)
     at_min = np.isclose(F, 200 * v, atol=1e-6 * scale) & (demand * v < 0)
     assert realised.any() and at_max.any() and at_min.any()
-    # sign: where realised, the body force -F opposes the (delayed) body velocity
-    z2d_delayed = demand / 6000.0
-    assert np.all(-F[realised] * z2d_delayed[realised] <= 1e-9 * scale)
+    # (the sign is checked by the equality with +c_sky z2'(t - tau) above: the body
+    # force -F then opposes the delayed body velocity)
 
 
 SEMI = [

@@ -37,10 +37,18 @@ def test_design_beats_the_paper_setting_under_the_same_limits():
     assert d["best"]["law"]["law"] == "skyhook" and math.isfinite(d["improvement_over_paper"])
 
 
-def test_best_constant_is_no_worse_than_the_paper_value():
+def test_best_constant_beats_a_brute_force_scan():
+    """The optimiser's best constant c_r is no worse than any feasible c_r of an independent scan."""
     res = design(CAR, ConstantDamping(cr=800.0, semiactive=True), 0.02, ROAD, 3.0, grid=7)
     assert res.best_constant is not None
-    assert res.best_constant.comfort <= res.paper.comfort * (1 + 1e-9)
+    limits = (res.paper.travel, res.paper.tire_load_ratio)  # the default limits
+    scan = [
+        evaluate(CAR, ConstantDamping(cr=float(c)), 0.02, ROAD, 3.0)
+        for c in np.linspace(0.0, 3000.0, 16)
+    ]
+    feasible = [e.comfort for e in scan if e.feasible(*limits)]
+    assert feasible, "the scan must contain feasible settings"
+    assert res.best_constant.comfort <= min(feasible) * (1 + 1e-6)
 
 
 def test_pareto_front_and_stability_boundary():
@@ -69,5 +77,6 @@ def test_comfort_vs_delay_reports_a_stable_best_delay():
     assert st.stable[i]
     e = evaluate(CAR, ConstantDamping(cr=1300.0), st.best_tau, SpeedBump(), 3.0)
     assert e.comfort == pytest.approx(st.comfort[i], rel=1e-12)
-    assert st.improvement_over_zero_delay == pytest.approx(1 - st.comfort[i] / st.comfort[0])
+    e0 = evaluate(CAR, ConstantDamping(cr=1300.0), 0.0, SpeedBump(), 3.0)
+    assert st.improvement_over_zero_delay == pytest.approx(1 - e.comfort / e0.comfort, rel=1e-9)
     assert "rarely a design choice" in st.caveat

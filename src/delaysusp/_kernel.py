@@ -18,9 +18,13 @@ Right-hand side and force laws
     ``params = [f_min, f_max, g_d (n), g (n)]``. With infinite bounds and
     ``g = 0`` this is ``B = b_force g_d^T`` (tests check the equality).
 ``LAW_SEMIACTIVE = 2``
-    Passive semi-active damper driven by a delayed demand:
-    ``F* = g_d . x_d``, relative velocity ``v = r . x_d``; if ``F* v <= 0`` the
-    damper can only give ``c_min v``, else ``F = clip(F*, c_min v, c_max v)``;
+    Semi-active band evaluated entirely on the *delayed* state (a controller
+    that clips its own delayed command): ``F* = g_d . x_d``, relative velocity
+    ``v = r . x_d``; if ``F* v <= 0`` it gives ``c_min v``, else
+    ``F = clip(F*, c_min v, c_max v)``. With a delay this is NOT passive: the
+    current relative velocity may have changed sign, so the damper can do
+    positive work. The control laws of :mod:`delaysusp.control` use
+    ``LAW_PASSIVE``/``LAW_ONOFF`` instead;
     ``params = [c_min, c_max, g_d (n), r (n)]`` (skyhook: ``g_d`` picks
     ``c_sky z2'``; groundhook: ``-c_gnd z1'``).
 ``LAW_PASSIVE = 3``

@@ -35,7 +35,7 @@ from typing import Literal
 
 import numpy as np
 
-from .control import ConstantDamping, ControlLaw, HybridSkyGround, law_stability
+from .control import ConstantDamping, ControlLaw, HybridSkyGround, OnOffSkyhook, law_stability
 from .model import QuarterCar
 from .roads import Road
 from .sweep import evaluate_case
@@ -346,13 +346,22 @@ def design(
         if constraints.max_tire_load_ratio is not None
         else paper.tire_load_ratio
     )
+    if (constraints.max_travel is None or constraints.max_tire_load_ratio is None) and (
+        not paper.stable_enough()
+    ):
+        raise ValueError(
+            "the paper setting is unstable at this delay, so its travel and tire load are "
+            "no limits; give --max-travel and --max-tire-load-ratio"
+        )
     if not paper.feasible(max_travel, max_ratio):
         notes.append(
             "the paper's setting itself violates the limits (or is unstable) at this delay"
         )
     cmax = law.c_max if math.isfinite(law.c_max) else 5000.0
     if gain_range is None:
-        gain_range = (law.c_min, cmax) if isinstance(law, ConstantDamping) else (0.0, 2.0 * cmax)
+        # on-off skyhook: the gain is c_max, which cannot go below c_min
+        low = law.c_min if isinstance(law, (ConstantDamping, OnOffSkyhook)) else 0.0
+        gain_range = (low, cmax) if isinstance(law, ConstantDamping) else (low, 2.0 * cmax)
     lo, hi = (float(v) for v in gain_range)
     if not (0 <= lo < hi and math.isfinite(hi)):
         raise ValueError(f"gain_range must satisfy 0 <= lo < hi < inf, got {gain_range!r}")

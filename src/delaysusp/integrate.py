@@ -67,6 +67,8 @@ __all__ = [
 DEFAULT_STATE_BOUND = 1.0e3
 #: Largest allowed ``state_bound``: squares of outputs stay far from overflow.
 MAX_STATE_BOUND = 1.0e100
+#: Largest number of uniform steps of one run (memory: ~100 bytes a step with series).
+MAX_STEPS = 50_000_000
 #: Delay-propagated copies of each breakpoint that become step boundaries.
 PROPAGATION_LEVELS = 5
 #: RK4 phase error allowed over the whole run by :func:`default_step` [rad].
@@ -88,6 +90,8 @@ class ForceLaw:
     ----------
     kind : {"clipped_linear", "semiactive", "passive", "onoff"}
         Law (see :mod:`delaysusp._kernel`; :mod:`delaysusp.control` builds them).
+        ``"passive"`` and ``"onoff"`` never do positive work; ``"semiactive"``
+        clips on the delayed relative velocity and can (kept for comparison).
     params : array_like
         Parameter array of the law, e.g. ``[f_min, f_max, g_d (n), g (n)]``.
     b_force : array_like, shape (n,)
@@ -211,6 +215,11 @@ def node_grid(
         The uniform step ``duration / ceil(duration / dt)`` [s].
     """
     steps = max(1, math.ceil(duration / dt - 1e-9))
+    if steps > MAX_STEPS:
+        raise ValueError(
+            f"{steps:.3g} steps of {dt:.3g} s over {duration:g} s is too many (at most "
+            f"{MAX_STEPS:.0e}); pass a larger --dt or a shorter --duration"
+        )
     h = duration / steps
     uniform = np.arange(steps + 1) * h
     uniform[-1] = duration

@@ -49,7 +49,13 @@ from .comfort import weighted_rms_fast
 from .control import ConstantDamping, ControlLaw, force_vector
 from .fileio import atomic_write_text
 from .grid import CONTROL_PARAMETER_UNITS, Axis
-from .integrate import DEFAULT_STATE_BOUND, default_step, integrate_dde, prepare_grid
+from .integrate import (
+    DEFAULT_STATE_BOUND,
+    MAX_STATE_BOUND,
+    default_step,
+    integrate_dde,
+    prepare_grid,
+)
 from .model import QuarterCar, quarter_car_dde
 from .roads import Road
 
@@ -246,6 +252,10 @@ class SweepSpec:
             raise ValueError(f"tau must be finite and >= 0 [s], got {self.tau!r}")
         if self.dt is not None and not (math.isfinite(self.dt) and self.dt > 0):
             raise ValueError(f"dt must be finite and > 0 [s], got {self.dt!r}")
+        if not (math.isfinite(self.state_bound) and 0 < self.state_bound <= MAX_STATE_BOUND):
+            raise ValueError(
+                f"state_bound must be in (0, {MAX_STATE_BOUND:g}], got {self.state_bound!r}"
+            )
         # every corner must build (bad parameter for the law, alpha > 1, c_max < c_min, ...)
         for xv in (self.x.start, self.x.stop):
             for yv in (self.y.start, self.y.stop):
@@ -513,33 +523,32 @@ def _local(spec, chunks, workers) -> Iterable[list]:
                 fut.cancel()
 
 
-def _dask(spec, chunks, workers, scheduler) -> Iterable[list]:
+def _dask_client(workers, scheduler):
+    """Connect to ``scheduler`` or start a LocalCluster: ``(client, cluster or None)``."""
     try:
-        from distributed import Client, LocalCluster, as_completed
+        from distributed import Client, LocalCluster
     except ImportError:  # pragma: no cover - exercised without the extra
         raise ImportError(
             "the dask executor needs the optional extra: pip install 'delaysusp[dask]'"
         ) from None
-    cluster = None
     if scheduler:
-        client = Client(scheduler)
-    else:
-        cluster = LocalCluster(
-            n_workers=workers,
-            threads_per_worker=1,
-            processes=True,
-            dashboard_address=None,
-        )
-        client = Client(cluster)
-    try:
-        remote_spec = client.scatter(spec, broadcast=True)
-        futures = client.map(run_chunk, [remote_spec] * len(chunks), chunks, pure=False)
-        for _fut, rows in as_completed(futures, with_results=True):
-            yield rows
-    finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()
+        return Client(scheduler), None
+    cluster = LocalCluster(
+        n_workers=workers,
+        threads_per_worker=1,
+        processes=True,
+        dashboard_address=None,
+    )
+    return Client(cluster), cluster
+
+
+def _dask(spec, chunks, client) -> Iterable[list]:
+    from distributed import as_completed
+
+    remote_spec = client.scatter(spec, broadcast=True)
+    futures = client.map(run_chunk, [remote_spec] * len(chunks), chunks, pure=False)
+    for _fut, rows in as_completed(futures, with_results=True):
+        yield rows
 
 
 def run_sweep(
@@ -600,9 +609,36 @@ def run_sweep(
     if nworkers < 1:
         raise ValueError(f"workers must be >= 1, got {workers!r}")
     t0 = time.perf_counter()
+    # Connect before touching the output: a bad scheduler must not cost finished rows.
+    client = cluster = None
+    if executor == "dask":
+        client, cluster = _dask_client(nworkers, scheduler)
+    try:
+        return _run_sweep(
+            spec,
+            path=Path(out) if out is not None else None,
+            executor=executor,
+            nworkers=nworkers,
+            client=client,
+            chunk=chunk,
+            resume=resume,
+            overwrite=overwrite,
+            quiet=quiet,
+            on_rows=on_rows,
+            t0=t0,
+        )
+    finally:
+        if client is not None:
+            client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def _run_sweep(
+    spec, *, path, executor, nworkers, client, chunk, resume, overwrite, quiet, on_rows, t0
+) -> SweepResult:
     done: dict[int, dict] = {}
     writer = None
-    path = Path(out) if out is not None else None
     notes: list[str] = []
     meta = spec.to_dict()
     if path is not None:
@@ -656,7 +692,7 @@ def run_sweep(
             stream = (
                 _local(spec, chunks, nworkers)
                 if executor == "local"
-                else _dask(spec, chunks, nworkers, scheduler)
+                else _dask(spec, chunks, client)
             )
             for result in stream:
                 for k, values in result:

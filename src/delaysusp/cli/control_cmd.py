@@ -143,9 +143,9 @@ def run(args: argparse.Namespace) -> int:
         law = law_from_args(args, name)
         row: dict = {"law": law.to_dict(), "description": law.describe()}
         if law.linear_law:
-            st = law_stability(car, law, args.tau_max)
+            st = law_stability(car, law, max(args.tau_max, args.tau))
             row["stability"] = st.to_dict()
-            row["stable_at_tau"] = st.analysis.is_stable_at(min(args.tau, args.tau_max))
+            row["stable_at_tau"] = st.analysis.is_stable_at(args.tau)
         if not args.no_simulate:
             variants = (
                 [("semiactive", replace(law, semiactive=True)), ("ideal", law.ideal())]
@@ -234,19 +234,27 @@ def _chart(args, car, names) -> int:
         raise CliError(str(exc)) from None
     if not ta.is_delay:
         raise CliError("--chart-tau must be a tau axis, e.g. tau:0:0.1:101")
+    if ga.parameter not in ("gain", "adjustable_damping", "sky_gain", "ground_gain"):
+        raise CliError(
+            f"--chart-gain must be the law's gain axis, e.g. gain:0:3000:101; got {ga.name!r}"
+        )
     law = law_from_args(args, names[0])
     if not law.linear_law:
         raise CliError(f"{law.name} is switching: no exact linear chart")
     chart = law_stability_chart(car, law, ga.values, ta.values)
-    if args.csv:
-        from ..fileio import atomic_write_text
+    try:
+        if args.csv:
+            from ..fileio import atomic_write_text
 
-        atomic_write_text(args.csv, chart.to_csv())
-    if args.plot:
-        from ..plotting.design import plot_law_chart
+            atomic_write_text(args.csv, chart.to_csv())
+        if args.plot:
+            from ..plotting import save_figure
+            from ..plotting.design import plot_law_chart
 
-        fig, _ = plot_law_chart(chart)
-        fig.savefig(args.plot, dpi=120)
+            fig, _ = plot_law_chart(chart)
+            save_figure(fig, args.plot, dpi=120)
+    except OSError as exc:
+        raise CliError(f"cannot write {exc.filename or 'output'}: {exc.strerror}") from None
     if args.json:
         print_json(chart.to_dict())
     else:

@@ -6,7 +6,7 @@ import argparse
 
 import numpy as np
 
-from ..control import ConstantDamping
+from ..control import ConstantDamping, OnOffSkyhook
 from ..design import DesignConstraints, comfort_vs_delay, design, pareto_front
 from .common import (
     CliError,
@@ -107,30 +107,31 @@ def run(args: argparse.Namespace) -> int:
             grid=int(args.grid),
             workers=args.workers and int(args.workers),
         )
+        study = None
+        front = None
+        if args.plot or args.json:
+            lo = gr[0] if gr else (law.c_min if isinstance(law, OnOffSkyhook) else 0.0)
+            hi = (
+                gr[1]
+                if gr
+                else (law.c_max if np.isfinite(law.c_max) else 5000.0)
+                * (1 if isinstance(law, ConstantDamping) else 2)
+            )
+            front = pareto_front(
+                car,
+                law,
+                args.tau,
+                road,
+                args.duration,
+                np.linspace(lo, hi, 21),
+                workers=args.workers and int(args.workers),
+            )
+            taus = np.linspace(0.0, max(2.5 * args.tau, 0.05), 26)
+            study = comfort_vs_delay(
+                car, ConstantDamping(cr=car.adjustable_damping), taus, road, args.duration
+            )
     except ValueError as exc:
         raise CliError(str(exc)) from None
-    study = None
-    front = None
-    if args.plot or args.json:
-        hi = (
-            gr[1]
-            if gr
-            else (law.c_max if np.isfinite(law.c_max) else 5000.0)
-            * (1 if isinstance(law, ConstantDamping) else 2)
-        )
-        front = pareto_front(
-            car,
-            law,
-            args.tau,
-            road,
-            args.duration,
-            np.linspace(0, hi, 21),
-            workers=args.workers and int(args.workers),
-        )
-        taus = np.linspace(0.0, max(2.5 * args.tau, 0.05), 26)
-        study = comfort_vs_delay(
-            car, ConstantDamping(cr=car.adjustable_damping), taus, road, args.duration
-        )
     if args.plot:
         from ..plotting.design import save_design_figure
 

@@ -132,7 +132,7 @@ def run(args: argparse.Namespace) -> int:
             or "connect" in str(exc).lower()
         ):
             raise CliError(f"cannot reach the Dask scheduler {args.scheduler}: {exc}") from None
-        raise
+        raise CliError(f"cannot write {args.out}: {exc.strerror or exc}") from None
     if args.json:
         print_json(result.to_dict())
         return 0
