@@ -77,7 +77,11 @@ class SimulationResult:
     tire_load_ratio : float
         RMS dynamic tire load over the static load ``(m1 + m2) g`` (road holding).
     tire_load_peak_ratio : float
-        Peak dynamic tire load over the static load (> 1: the wheel lifts off).
+        Peak ``|k1 (z1 - q)|`` over the static load (compression or unloading).
+    tire_liftoff_ratio : float or None
+        Largest *unloading* ``max k1 (z1 - q)`` over the static load: > 1 means
+        the wheel leaves the road (the linear model ignores it). From the
+        series; ``None`` when series were not kept.
     diverged : bool
         The state became non-finite or exceeded ``state_bound``.
     diverged_at : float or None
@@ -106,6 +110,7 @@ class SimulationResult:
     car: QuarterCar | None = None
     road: Road | None = None
     steps: int = 0
+    tire_liftoff_ratio: float | None = None
 
     @property
     def t_end(self) -> float:
@@ -123,6 +128,7 @@ class SimulationResult:
             "peak": dict(self.peak),
             "tire_load_ratio": self.tire_load_ratio,
             "tire_load_peak_ratio": self.tire_load_peak_ratio,
+            "tire_liftoff_ratio": self.tire_liftoff_ratio,
             "diverged": self.diverged,
             "diverged_at": self.diverged_at,
             "units": {
@@ -185,6 +191,9 @@ def _result(car, road, tau, duration, traj, output_series) -> SimulationResult:
         car=car,
         road=road,
         steps=traj.steps,
+        tire_liftoff_ratio=(
+            float(np.max(signals["tire_load"])) / static if output_series and t.size else None
+        ),
     )
 
 

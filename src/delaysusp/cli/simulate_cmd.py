@@ -293,7 +293,12 @@ def format_summary(results: list[SimulationResult]) -> str:
     lines.append("")
     lines.append(
         "  RMS over the window sqrt((1/T) int y^2 dt); tire load is dynamic, k1 (z1 - q); "
-        "peak tire load / static: " + ", ".join(f"{r.tire_load_peak_ratio:.3g}" for r in results)
+        "peak |tire load| / static: "
+        + ", ".join(f"{r.tire_load_peak_ratio:.3g}" for r in results)
+        + "; unloading / static (> 1: wheel lifts off): "
+        + ", ".join(
+            f"{r.tire_liftoff_ratio:.3g}" for r in results if r.tire_liftoff_ratio is not None
+        )
     )
     return "\n".join(lines)
 
