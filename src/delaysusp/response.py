@@ -20,7 +20,12 @@ from .model import LinearDDE, QuarterCar, quarter_car_dde
 from .quasipoly import quasi_polynomial_from_dde
 from .stability import analyze_delay_stability
 
-__all__ = ["FrequencyResponse", "frequency_response", "quarter_car_frequency_response"]
+__all__ = [
+    "FrequencyResponse",
+    "frequency_response",
+    "quarter_car_frequency_response",
+    "iso8608_weighted_rms",
+]
 
 
 @dataclass(frozen=True, eq=False)
@@ -109,3 +114,30 @@ def quarter_car_frequency_response(
 ) -> FrequencyResponse:
     """:func:`frequency_response` of the quarter car, road displacement to its three outputs."""
     return frequency_response(quarter_car_dde(car), tau, frequencies_hz)
+
+
+def iso8608_weighted_rms(car: QuarterCar, tau: float, road, *, points: int = 20_000) -> float:
+    """ISO 2631-1 W_k-weighted RMS body acceleration [m/s^2] on a stationary ISO 8608 road.
+
+    ``a_w = sqrt(int |W_k(f) H(f)|^2 G_q(f) df)`` with the exact delayed response
+    ``H`` (road displacement to body acceleration) and the road's time-domain
+    PSD ``G_q(f) = G_d(f / v) / v`` [m^2/Hz] at speed ``v``. Integrated on a
+    dense log grid 0.05-200 Hz (``points`` nodes), which resolves the sharp
+    resonance next to a critical delay. Meaningful only where the car is stable.
+
+    Parameters
+    ----------
+    car : QuarterCar
+    tau : float
+        Delay [s].
+    road : ISO8608Road
+        Road class and speed (its ``psd(n)`` and ``speed`` are used).
+    points : int
+        Frequency nodes.
+    """
+    from .comfort import weighted_rms_from_psd
+
+    f = np.geomspace(0.05, 200.0, int(points))
+    fr = quarter_car_frequency_response(car, tau, f)
+    psd = road.psd(f / road.speed) / road.speed
+    return weighted_rms_from_psd(f, fr.responses["body_acceleration"], psd)

@@ -6,8 +6,7 @@ import argparse
 
 import numpy as np
 
-from ..comfort import weighted_rms_from_psd
-from ..response import FrequencyResponse, quarter_car_frequency_response
+from ..response import FrequencyResponse, iso8608_weighted_rms, quarter_car_frequency_response
 from ..roads import KMH, ISO8608Road
 from ..stability import quarter_car_stability
 from .common import (
@@ -68,15 +67,6 @@ def configure(parser: argparse.ArgumentParser) -> None:
     add_output_options(parser)
 
 
-def _comfort(car, tau: float, road: ISO8608Road) -> float:
-    """ISO 2631 W_k-weighted RMS body acceleration [m/s^2] on a stationary ISO 8608 road."""
-    f = np.geomspace(0.05, 200.0, 6000)
-    fr = quarter_car_frequency_response(car, tau, f)
-    # time-domain PSD of the road at speed v: G_q(f) = G_d(f / v) / v [m^2/Hz]
-    psd = road.psd(f / road.speed) / road.speed
-    return weighted_rms_from_psd(f, fr.responses["body_acceleration"], psd)
-
-
 def run(args: argparse.Namespace) -> int:
     car = model_from_args(args)
     taus = list(args.tau)
@@ -90,7 +80,7 @@ def run(args: argparse.Namespace) -> int:
         raise CliError(str(exc)) from None
     analysis = quarter_car_stability(car, max(max(taus), 1e-6))
     crossings_hz = sorted(c.frequency_hz for c in analysis.crossings)
-    comfort = [_comfort(car, fr.tau, road) if fr.stable else None for fr in responses]
+    comfort = [iso8608_weighted_rms(car, fr.tau, road) if fr.stable else None for fr in responses]
     if args.plot:
         from ..plotting import save_figure
         from ..plotting.timefreq import plot_frequency_response
