@@ -42,6 +42,8 @@ def test_low_band_dominates_near_the_critical_delay(capsys, tmp_path):
     assert data["bands"][0]["lo_hz"] == 0.0 and data["bands"][0]["hi_hz"] == 20.0
     energy = {}
     for item in data["results"]:
+        # the anti-alias decimation to 200 Hz keeps the signal's energy
+        assert item["energy_retained_by_decimation"] == pytest.approx(1.0, abs=0.01)
         shares = [b["share"] for b in item["bands"]]
         assert shares[0] > 0.95 and shares[0] > 20 * max(shares[1:]), item["signal"]
         assert sum(shares) == pytest.approx(1.0, rel=1e-9)
@@ -88,6 +90,8 @@ def test_user_bands_and_wavelet(capsys):
         (["--signal", "speed"], "--signal"),
         (["--method", "fft"], "--method"),
         (["--sample-rate", "0"], "--sample-rate"),
+        (["--sample-rate", "5"], "fastest mode"),  # would drop the wheel-hop energy
+        (["--sample-rate", "1e9"], "allowed"),
     ],
 )
 def test_timefreq_bad_input(capsys, argv, needle):

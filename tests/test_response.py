@@ -81,3 +81,19 @@ def test_weighted_comfort_from_simulation_and_from_response_agree():
     assert weighted_rms(sim.signals["body_acceleration"], sim.dt) == pytest.approx(
         expected, rel=0.02
     )
+
+
+def test_iso8608_comfort_against_an_independent_integration():
+    """a_w from the library vs a fine linear-grid integral of the Laplace solution of eq. (1)."""
+    from delaysusp.comfort import wk_weighting
+    from delaysusp.response import iso8608_weighted_rms
+    from delaysusp.roads import ISO8608_GD_N0, KMH, ISO8608Road
+
+    car, tau = PAPER_TABLE2.with_adjustable_damping(1300.0), 0.025  # sharp peak near tau*
+    road = ISO8608Road("C", 50 * KMH, 0)
+    f = np.linspace(0.05, 200.0, 400_001)
+    body, _, _ = laplace_eq1(car, tau, f)
+    v = road.speed
+    psd = ISO8608_GD_N0["C"] * (f / v / 0.1) ** -2.0 / v  # ISO 8608, waviness 2
+    expected = np.sqrt(np.trapezoid(np.abs(wk_weighting(f) * body) ** 2 * psd, f))
+    assert iso8608_weighted_rms(car, tau, road) == pytest.approx(expected, rel=2e-4)

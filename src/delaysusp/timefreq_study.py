@@ -43,6 +43,8 @@ __all__ = [
 ]
 
 SIGNALS = ("body_acceleration", "suspension_travel", "tire_load")
+#: Highest analysis rate [Hz]: the integration step is shortened to divide it.
+MAX_SAMPLE_RATE = 20_000.0
 
 
 @dataclass(frozen=True, eq=False)
@@ -56,11 +58,14 @@ class TimeFrequencyItem:
     diverged: bool
     diverged_at: float | None
     weighted_rms_body_acceleration: float
+    #: Energy after anti-alias decimation over the energy of the simulated signal.
+    energy_retained: float = 1.0
 
     def to_dict(self) -> dict:
         return {
             "signal": self.signal,
             "tau": self.tau,
+            "energy_retained_by_decimation": self.energy_retained,
             "diverged": self.diverged,
             "diverged_at": self.diverged_at,
             "weighted_rms_body_acceleration": self.weighted_rms_body_acceleration,
@@ -162,9 +167,18 @@ def time_frequency_study(
     kwargs = {} if state_bound is None else {"state_bound": state_bound}
     analysis = quarter_car_stability(car, max(max(taus), 1e-6))
     crossings_hz = sorted(c.frequency_hz for c in analysis.crossings)
+    dde = quarter_car_dde(car)
+    # fastest mode of the car (tau = 0 roots, and the crossings): the analysis must keep it
+    fastest = max(
+        [*crossings_hz, float(np.max(np.abs(np.linalg.eigvals(dde.A + dde.B).imag))) / (2 * np.pi)]
+    )
+    if not (math.isfinite(sample_rate) and 4 * fastest <= sample_rate <= MAX_SAMPLE_RATE):
+        raise ValueError(
+            f"sample rate {sample_rate:g} Hz: allowed {4 * fastest:.3g}-{MAX_SAMPLE_RATE:g} Hz "
+            f"(Nyquist at least twice the fastest mode, {fastest:.3g} Hz)"
+        )
     items: list[TimeFrequencyItem] = []
     rate = sample_rate
-    dde = quarter_car_dde(car)
     for tau in progress(list(taus), desc="simulate + analyse", quiet=quiet, unit="delay"):
         step = dt
         if step is None:
@@ -175,7 +189,10 @@ def time_frequency_study(
         fs = 1.0 / sim.dt
         aw = weighted_rms(sim.signals["body_acceleration"], sim.dt)
         for name in signals:
-            x, rate = decimate_to(sim.signals[name], fs, sample_rate)
+            raw = sim.signals[name]
+            x, rate = decimate_to(raw, fs, sample_rate)
+            raw_energy = float(np.sum(raw**2) / fs)
+            kept = float(np.sum(x**2) / rate) / raw_energy if raw_energy > 0 else 1.0
             if method == "stft":
                 spec = spectrogram(x, rate, segment_length=segment_length, hop=hop, window=window)
             else:
@@ -195,6 +212,7 @@ def time_frequency_study(
                     diverged=sim.diverged,
                     diverged_at=sim.diverged_at,
                     weighted_rms_body_acceleration=aw,
+                    energy_retained=kept,
                 )
             )
     return TimeFrequencyResult(car, method, rate, crossings_hz, items)
