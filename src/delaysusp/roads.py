@@ -126,7 +126,8 @@ class SpeedBump(Road):
     ``L = 0.3`` m, an RMS window of 10 s and ``h = 0.0457`` m
     (:data:`PAPER_FIT_BUMP`; RMS is proportional to ``h``) all 21 RMS values
     of Tables 3 and 4 are matched within 2 % (Table 3 within 0.7 %), while
-    ``L = 0.4`` or ``0.5`` m with any height and window misses by 20-30 %.
+    with ``L = 0.4`` or ``0.5`` m no single height fits the tables (the
+    ratios between their cells do not match).
     ``q`` is C1 at both ends (its second derivative jumps), so ``t0`` and
     ``t0 + L / v`` are breakpoints.
 
