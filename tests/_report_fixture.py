@@ -22,3 +22,11 @@ def reproduced(tmp_path_factory):
         status = main(["reproduce", "--out", str(out), "--quiet"])
     assert status == 0
     return out, buf.getvalue(), time.perf_counter() - t0
+
+
+@pytest.fixture(scope="session")
+def study():
+    """One :func:`delaysusp.report.run_study` (the same study ``reproduce`` writes)."""
+    from delaysusp.report import run_study
+
+    return run_study()

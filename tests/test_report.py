@@ -6,7 +6,10 @@ import csv
 import json
 import math
 import re
+import time
+from pathlib import Path
 
+import numpy as np
 import pytest
 
 from delaysusp.cli import main
@@ -19,7 +22,26 @@ from delaysusp.report import (
 )
 from delaysusp.report_html import MARKER, NotAReportError, write_report
 
-from ._report_fixture import reproduced  # noqa: F401  (session fixture)
+from ._report_fixture import reproduced, study  # noqa: F401  (session fixtures)
+
+# The paper's printed strings, copied from its Tables 3 and 4 (Wang, Luo & Zhang 2023,
+# /work/shared/paper/*.txt) with the digit-group spaces removed ("0.755 4" -> "0.7554").
+# Pinned here, not taken from delaysusp.report, so a wrong constant cannot check itself.
+PRINTED_TABLE3 = {
+    0.0: ("0.7554", "0.0036", "381.3165"),
+    0.4: ("0.7260", "0.0061", "588.0177"),
+    0.8: ("0.6731", "0.0046", "587.2757"),
+    1.2: ("0.6896", "0.0053", "587.3433"),
+}
+PRINTED_TABLE4 = {
+    0.024: ("1.0021", "0.0038", "503.2406"),
+    0.025: ("1.3084", "0.0047", "841.0821"),
+    0.026: ("9.3393", "0.0317", "7747.000"),
+}
+PRINTED_GROWTH = {  # body acceleration, travel, tire load [%]
+    0.025: ("30.57", "23.68", "67.13"),
+    0.026: ("831.97", "734.21", "1439.42"),
+}
 
 FIGURES = (
     "fig3_time_series_cr800.png",
@@ -56,6 +78,25 @@ def test_every_csv_has_header_and_rows(reproduced):  # noqa: F811
     for p in csvs:
         rows = list(csv.reader(p.open(encoding="utf-8")))
         assert len(rows) >= 2 and all(len(r) == len(rows[0]) for r in rows), p.name
+        # every cell that looks like one number (a digit, no blank) parses as a float:
+        # catches repr() of NumPy scalars, 'np.float64(0.5)'
+        for row in rows[1:]:
+            for cell in row:
+                assert "np." not in cell and "float64" not in cell, (p.name, cell)
+                if re.search(r"\d", cell) and not re.search(r"\s", cell):
+                    float(cell)  # raises on anything else
+
+
+def test_csv_cells_of_numpy_scalars():
+    from delaysusp.report import Column, Table
+
+    t = Table(
+        "x",
+        "x",
+        [Column(k, k) for k in "abcdefg"],
+        [[np.float64(0.1), np.int64(3), 2, np.bool_(True), False, "s", None]],
+    )
+    assert t.to_csv().splitlines()[1] == "0.1,3,2,True,False,s,"
 
 
 def test_stdout_summary_names_the_report(reproduced):  # noqa: F811
@@ -65,14 +106,53 @@ def test_stdout_summary_names_the_report(reproduced):  # noqa: F811
     assert "0.051707 .. 0.091545" in stdout
 
 
+def test_paper_constants_are_the_printed_strings():
+    assert PAPER_TABLE3 == PRINTED_TABLE3
+    assert PAPER_TABLE4 == PRINTED_TABLE4
+    assert PAPER_TABLE4_GROWTH == PRINTED_GROWTH
+
+
+def test_pinned_strings_are_in_the_paper_text():
+    paper = sorted(Path("/work/shared/paper").glob("*.txt"))
+    if not paper:
+        pytest.skip("paper text not available")
+    text = re.sub(r"(?<=\d) (?=\d)", "", paper[0].read_text(encoding="utf-8"))
+    for table in (PRINTED_TABLE3, PRINTED_TABLE4, PRINTED_GROWTH):
+        for cells in table.values():
+            for c in cells:
+                assert re.search(rf"(?<![\d.]){re.escape(c)}(?![\d])", text), c
+
+
 def test_every_printed_number_is_in_the_comparison(reproduced):  # noqa: F811
     out, _, _ = reproduced
     rows = json.loads((out / "results.json").read_text(encoding="utf-8"))["paper_vs_computed"]
-    printed = {r["paper"] for r in rows}
-    for table in (PAPER_TABLE3, PAPER_TABLE4, PAPER_TABLE4_GROWTH):
-        for cells in table.values():
-            assert set(cells) <= printed
-    assert {"7.4156", "9.3384", "74.1631", "95.38042", "-0.7192", "0.025"} <= printed
+    printed = [r["paper"] for r in rows]
+    # each pinned string once, in the row of its own cell
+    for tno, table in ((3, PRINTED_TABLE3), (4, PRINTED_TABLE4)):
+        for tau, cells in table.items():
+            for name, c in zip(
+                ("body acceleration", "suspension travel", "tire load"), cells, strict=True
+            ):
+                (row,) = [
+                    r
+                    for r in rows
+                    if r["quantity"].startswith(f"Table {tno}, τ = {tau:g} s,")
+                    and r["quantity"].endswith(name)
+                ]
+                assert row["paper"] == c
+    for tau, cells in PRINTED_GROWTH.items():
+        for name, c in zip(
+            ("body acceleration", "suspension travel", "tire load"), cells, strict=True
+        ):
+            (row,) = [
+                r
+                for r in rows
+                if r["quantity"].startswith(f"Table 4 growth, τ = {tau:g} s")
+                and r["quantity"].endswith(name)
+            ]
+            assert row["paper"] == c
+    assert len([p for p in printed if p]) == len(rows)
+    assert {"7.4156", "9.3384", "74.1631", "95.38042", "-0.7192", "0.025"} <= set(printed)
     for r in rows:
         assert r["status"] in ("agrees", "close", "differs", "not printed")
         if r["status"] != "agrees":
@@ -100,10 +180,7 @@ def test_numbers_appear_in_html_and_markdown(reproduced):  # noqa: F811
         assert (out / src).is_file()
 
 
-def test_reasons_and_claims(tmp_path):
-    from delaysusp.report import run_study
-
-    study = run_study()
+def test_reasons_and_claims(tmp_path, study):  # noqa: F811
     rows = compare_with_paper(study)
     crit = next(r for r in rows if r.quantity.startswith("critical delay"))
     assert crit.paper == "0.025" and crit.ours == pytest.approx(0.02567025, abs=1e-7)
@@ -164,3 +241,163 @@ def test_refuses_to_replace_a_directory_that_is_not_a_report(tmp_path, capsys):
     assert (victim / "thesis.tex").read_text() == "precious"
     with pytest.raises(NotAReportError):
         write_report(None, victim)  # checked before anything is computed or written
+
+
+# ---------------------------------------------------------------------------
+# the summary's sentences, against data computed another way
+# ---------------------------------------------------------------------------
+
+
+def _summary(study):  # noqa: F811
+    from delaysusp.plotting.report import REPORT_FIGURES
+    from delaysusp.report_html import report_blocks
+
+    return report_blocks(study, REPORT_FIGURES)
+
+
+def test_lift_off_sentence_counts_unloading_from_the_series(study, reproduced):  # noqa: F811
+    car = study.car
+    static = (car.sprung_mass + car.unsprung_mass) * 9.80665
+    lifted = []
+    for (cr, tau), r in study.simulations.items():
+        load = car.tire_stiffness * (r.signals["z1"] - r.signals["road_displacement"])
+        np.testing.assert_allclose(r.signals["tire_load"], load, rtol=1e-9, atol=1e-9)
+        if load.max() > static:
+            lifted.append((cr, tau))
+    # the defect: c_r = 1300, tau = 0.024 s compresses the tire beyond the static load
+    # (peak |.| ratio > 1) but never unloads it that far
+    r = study.simulations[(1300.0, 0.024)]
+    assert r.tire_load_peak_ratio > 1 and (1300.0, 0.024) not in lifted
+    n = len(study.simulations)
+    (item,) = [i for b in _summary(study) if b.kind == "ul" for i in b.items if "lift" in i]
+    assert f"in {len(lifted)} of the {n} cases" in item
+    page = (reproduced[0] / "report.html").read_text(encoding="utf-8")
+    assert f"in {len(lifted)} of the {n} cases" in page
+    rows = list(csv.DictReader((reproduced[0] / "cases.csv").open(encoding="utf-8")))
+    assert sum(r["tire_lifts_off"] == "yes" for r in rows) == len(lifted)
+    for row in rows:
+        assert float(row["tire_liftoff_ratio"]) <= float(row["peak_abs_tire_load_ratio"]) + 1e-12
+
+
+def test_crossing_sentence_names_the_right_frequencies(study):  # noqa: F811
+    from delaysusp.model import quarter_car_dde
+    from delaysusp.roots import count_unstable_roots
+
+    a = study.stability[1300.0]
+    dde = quarter_car_dde(study.case_car(1300.0))
+    # direction from an independent root count just before and after each first delay
+    spectral = {}
+    for c in a.crossings:
+        t0 = c.delays[0]
+        jump = count_unstable_roots(dde, t0 + 1e-4) - count_unstable_roots(dde, t0 - 1e-4)
+        spectral[f"{c.omega:.2f}"] = jump // 2
+    assert spectral == {"95.38": 1, "74.16": -1, "9.34": 1, "7.42": -1}
+    (text,) = [b.text for b in _summary(study) if b.kind == "p" and "half-plane" in b.text]
+    enter = re.search(
+        r"enters the right half-plane at every delay τ_i,k of ω = ([^r]+) rad/s", text
+    )
+    leave = re.search(r"leaves it at every delay of ω = ([^r]+) rad/s", text)
+    assert enter and leave, text
+    assert set(re.findall(r"[\d.]+", enter.group(1))) == {k for k, d in spectral.items() if d > 0}
+    assert set(re.findall(r"[\d.]+", leave.group(1))) == {k for k, d in spectral.items() if d < 0}
+    assert "(1st and 3rd fastest, direction +1)" in text
+    assert "(2nd and 4th fastest, direction −1)" in text
+
+
+def test_stated_bounds_bound_the_data(reproduced):  # noqa: F811
+    out, _, _ = reproduced
+    page = (out / "report.html").read_text(encoding="utf-8")
+
+    def rel(name):
+        rows = csv.DictReader((out / f"{name}.csv").open(encoding="utf-8"))
+        return [100 * abs(float(r["rel_diff"])) for r in rows]
+
+    t3, t4 = rel("table3"), rel("table4")
+    m = re.search(r"within ([\d.]+) % \(Table 3\) and ([\d.]+) % \(all (\d+) cells\)", page)
+    assert m, "bounds sentence"
+    b3, ball, ncells = float(m.group(1)), float(m.group(2)), int(m.group(3))
+    assert ncells == len(t3) + len(t4) == 21
+    assert max(t3) <= b3 < max(t3) + 0.1
+    assert max(t3 + t4) <= ball < max(t3 + t4) + 0.1
+    shares = [
+        100 * float(r["share_0_20_hz"])
+        for r in csv.DictReader((out / "band_power.csv").open(encoding="utf-8"))
+    ]
+    low = float(re.search(r"0-20 Hz band carries at least ([\d.]+) %", page).group(1))
+    assert min(shares) - 0.01 < low <= min(shares)
+
+
+def test_later_windows_are_described_by_their_widths(study):  # noqa: F811
+    (item,) = [i for b in _summary(study) if b.kind == "ul" for i in b.items if "stable again" in i]
+    assert "narrow windows" not in item and "a few ms" not in item
+    for lo, hi in study.stability[1300.0].stable_delay_intervals[1:]:
+        assert f"{1000 * (hi - lo):.1f} ms wide" in item
+
+
+def test_comparison_counts_add_up(reproduced):  # noqa: F811
+    out, stdout, _ = reproduced
+    rows = list(csv.DictReader((out / "paper_vs_computed.csv").open(encoding="utf-8")))
+    printed = [r for r in rows if r["status"] != "not printed"]
+    pattern = (
+        r"(\d+) printed numbers \(\+(\d+) results? the paper states without a number\): "
+        r"(\d+) agree within the paper's rounding, (\d+) within 3 %, (\d+) differ"
+    )
+    page = (out / "report.html").read_text(encoding="utf-8")
+    md = (out / "report.md").read_text(encoding="utf-8")
+    for text in (page, md, stdout):
+        m = re.search(pattern, text.replace("&#x27;", "'"))
+        assert m, text[:200]
+        n, extra, agree, close, differ = map(int, m.groups())
+        assert agree + close + differ == n == len(printed) == 41
+        assert extra == len(rows) - len(printed) == 1
+        assert (agree, close, differ) == tuple(
+            sum(r["status"] == s for r in printed) for s in ("agrees", "close", "differs")
+        )
+
+
+def test_random_road_aw_resolves_the_peak_near_the_critical_delay(reproduced):  # noqa: F811
+    from delaysusp.comfort import weighted_rms_from_psd
+    from delaysusp.model import PAPER_TABLE2
+    from delaysusp.response import quarter_car_frequency_response
+    from delaysusp.roads import KMH, ISO8608Road
+
+    out, _, _ = reproduced
+    rows = list(csv.DictReader((out / "comfort.csv").open(encoding="utf-8")))
+    (row,) = [r for r in rows if float(r["cr_N_s_m"]) == 1300 and float(r["tau_s"]) == 0.025]
+    ours = float(row["random_road_aw_m_s2"])
+    # independent: a far denser grid, extra-dense around the wheel-mode peak
+    car = PAPER_TABLE2.with_adjustable_damping(1300.0)
+    road = ISO8608Road(road_class="C", speed=50 * KMH)
+    f = np.unique(np.concatenate([np.geomspace(0.05, 200.0, 40_000), np.linspace(13, 17, 40_000)]))
+    h = quarter_car_frequency_response(car, 0.025, f).responses["body_acceleration"]
+    ref = weighted_rms_from_psd(f, h, road.psd(f / road.speed) / road.speed)
+    assert ours == pytest.approx(ref, rel=2e-4)
+    assert ours == pytest.approx(3.1075, abs=5e-4)  # the 800-point grid gave 3.1163
+
+
+def test_report_is_world_readable(reproduced):  # noqa: F811
+    out, _, _ = reproduced
+    assert out.stat().st_mode & 0o777 == 0o755
+    for p in out.iterdir():
+        assert p.stat().st_mode & 0o777 == 0o644, p.name
+
+
+def test_impossible_destination_fails_before_the_study(tmp_path, capsys, monkeypatch):
+    import delaysusp.report
+
+    def boom(*a, **k):
+        raise AssertionError("the study must not run")
+
+    monkeypatch.setattr(delaysusp.report, "run_study", boom)
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    targets = [blocker / "sub" / "rep"]
+    if Path("/proc").is_dir():
+        targets.append(Path("/proc/delaysusp-x"))
+    for target in targets:
+        t0 = time.perf_counter()
+        assert main(["reproduce", "--out", str(target), "--quiet"]) == 2
+        err = capsys.readouterr().err
+        assert err.startswith("delaysusp: error: cannot write the report") and err.count("\n") == 1
+        assert time.perf_counter() - t0 < 5
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["file"]

@@ -33,12 +33,16 @@ import numpy as np
 
 from . import __version__
 from .chart import StabilityChart, stability_chart
-from .comfort import weighted_rms, weighted_rms_from_psd
+from .comfort import weighted_rms
 from .grid import Axis
 from .indices import INDEX_NAMES
 from .locus import RootLocus, root_locus
 from .model import PAPER_TABLE2, QuarterCar, quarter_car_dde
-from .response import FrequencyResponse, quarter_car_frequency_response
+from .response import (
+    FrequencyResponse,
+    iso8608_weighted_rms,
+    quarter_car_frequency_response,
+)
 from .roads import KMH, PAPER_FIT_BUMP, PAPER_FIT_DURATION, ISO8608Road, SpeedBump
 from .roots import CharacteristicRoots, characteristic_roots, count_unstable_roots
 from .simulate import SimulationResult, simulate
@@ -172,6 +176,19 @@ class Column:
         return str(value)
 
 
+def _csv_cell(v):
+    """CSV text of one value: floats (NumPy's too) at full precision, ints as ints, rest as text."""
+    if v is None:
+        return ""
+    if isinstance(v, (bool, np.bool_)):
+        return str(bool(v))
+    if isinstance(v, (int, np.integer)):
+        return str(int(v))
+    if isinstance(v, (float, np.floating)):
+        return repr(float(v))
+    return str(v)
+
+
 @dataclass(frozen=True)
 class Table:
     """A titled table, written as CSV (full precision) and shown in the report (rounded)."""
@@ -188,7 +205,7 @@ class Table:
         w = csv.writer(buf, lineterminator="\n")
         w.writerow([c.key for c in self.columns])
         for row in self.rows:
-            w.writerow(["" if v is None else (repr(v) if isinstance(v, float) else v) for v in row])
+            w.writerow([_csv_cell(v) for v in row])
         return buf.getvalue()
 
     def shown(self) -> list[list[str]]:
@@ -514,16 +531,16 @@ def _crossing_checks(car: QuarterCar, a: StabilityAnalysis) -> list[CrossingChec
     return out
 
 
-def _random_road_aw(car: QuarterCar, tau: float) -> float | None:
-    """W_k weighted RMS [m/s^2] on a stationary ISO 8608 road, from the exact response."""
-    road = ISO8608Road(road_class=COMFORT_ROAD_CLASS, speed=COMFORT_SPEED_KMH * KMH)
-    v = road.speed
-    f = np.geomspace(road.n_min * v, road.n_max * v, 800)
-    fr = quarter_car_frequency_response(car, tau, f)
-    if not fr.stable:
+def _random_road_aw(car: QuarterCar, tau: float, stable: bool) -> float | None:
+    """W_k weighted RMS [m/s^2] on a stationary ISO 8608 road (``None`` where unstable).
+
+    :func:`~delaysusp.response.iso8608_weighted_rms` integrates the exact response
+    on a dense grid that resolves the sharp wheel-mode peak next to tau*.
+    """
+    if not stable:
         return None
-    g_q = road.psd(f / v) / v  # temporal PSD of q [m^2/Hz]: G_q(f) = G_d(f/v) / v
-    return weighted_rms_from_psd(f, fr.responses["body_acceleration"], g_q)
+    road = ISO8608Road(road_class=COMFORT_ROAD_CLASS, speed=COMFORT_SPEED_KMH * KMH)
+    return iso8608_weighted_rms(car, tau, road)
 
 
 def run_study(
@@ -642,7 +659,9 @@ def _run_study(car, road, duration, on_step) -> PaperStudy:
         }
     step("comfort over the bump")
     for cr, tau in study.cases:
-        study.comfort[(cr, tau)]["random_aw_m_s2"] = _random_road_aw(study.case_car(cr), tau)
+        study.comfort[(cr, tau)]["random_aw_m_s2"] = _random_road_aw(
+            study.case_car(cr), tau, study.stability[cr].is_stable_at(tau)
+        )
     step("comfort on ISO 8608 road")
     step("done")
     return study
@@ -1122,6 +1141,10 @@ def report_tables(
                 "doubling" if rate > 0 else "halving",
                 r.peak["body_acceleration"],
                 r.tire_load_peak_ratio,
+                r.tire_liftoff_ratio,
+                None
+                if r.tire_liftoff_ratio is None
+                else ("yes" if r.tire_liftoff_ratio > 1 else "no"),
             ]
         )
     t["cases"] = Table(
@@ -1137,9 +1160,23 @@ def report_tables(
             Column("halving/doubling time [s]", "half_or_double_time_s", ".3g"),
             Column("envelope", "envelope"),
             Column("peak body acceleration [m/s²]", "peak_body_acceleration_m_s2", ".4g"),
-            Column("peak tire load / static", "peak_tire_load_ratio", ".3f"),
+            Column("peak |k1(z1 − q)| / static load", "peak_abs_tire_load_ratio", ".3f"),
+            Column("max k1(z1 − q) / static load (unloading)", "tire_liftoff_ratio", ".3f"),
+            Column("tire lifts off (unloading > 1)", "tire_lifts_off"),
         ],
         rrows,
+        note="Dynamic tire load k1(z1 − q) > 0 unloads the tire; where it exceeds the static "
+        "wheel load (m1 + m2) g the tire would leave the road (the linear model, like the "
+        "paper's, ignores lift-off). The peak |k1(z1 − q)| counts compression too, so on its own "
+        "it does not show lift-off"
+        + "".join(
+            f" (c_r = {cr:g} N·s/m, τ = {tau:g} s: peak |.| {r.tire_load_peak_ratio:.2f}, "
+            f"unloading only {r.tire_liftoff_ratio:.2f})"
+            for (cr, tau), r in list(study.simulations.items())
+            if r.tire_liftoff_ratio is not None
+            and r.tire_liftoff_ratio <= 1 < r.tire_load_peak_ratio
+        )
+        + ".",
     )
     brows = []
     band_cols: list[Column] = []
@@ -1182,7 +1219,8 @@ def report_tables(
             ),
         ],
         mrows,
-        note="Random road: a_w = sqrt(∫ |W_k H|² G_q df) from the exact frequency response; "
+        note="Random road: a_w = sqrt(∫ |W_k H|² G_q df) from the exact frequency response "
+        "(0.05-200 Hz, 20 000 log-spaced points: resolves the sharp wheel-mode peak near τ*); "
         "'—' where the car is unstable (no steady state).",
     )
     fr_cols = [Column("f [Hz]", "frequency_hz", ".5g")]

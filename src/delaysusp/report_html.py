@@ -12,6 +12,7 @@ whole.
 from __future__ import annotations
 
 import contextlib
+import errno
 import html
 import json
 import math
@@ -51,6 +52,10 @@ __all__ = [
     "WRITE_STEPS_AFTER_FIGURES",
     "NotAReportError",
     "is_replaceable",
+    "check_writable_parent",
+    "comparison_counts_text",
+    "crossing_direction_text",
+    "lift_off_cases",
 ]
 
 #: File that marks a directory as a delaysusp report (only such a directory is replaced).
@@ -97,6 +102,150 @@ def _ms(tau: float) -> str:
     return f"{1000 * tau:.3f} ms"
 
 
+def _bound_up(x: float, digits: int = 1) -> str:
+    """``x`` rounded up to ``digits`` decimals: the printed number is an upper bound."""
+    q = 10**digits
+    v = math.ceil(x * q) / q
+    while v < x:  # float round-off in the division
+        v += 1 / q
+    return f"{v:.{digits}f}"
+
+
+def _bound_down(x: float, digits: int = 1) -> str:
+    """``x`` rounded down to ``digits`` decimals: the printed number is a lower bound."""
+    q = 10**digits
+    v = math.floor(x * q) / q
+    while v > x:
+        v -= 1 / q
+    return f"{v:.{digits}f}"
+
+
+def _ordinal(k: int) -> str:
+    if 10 <= k % 100 <= 20:
+        return f"{k}th"
+    return f"{k}{ {1: 'st', 2: 'nd', 3: 'rd'}.get(k % 10, 'th') }"
+
+
+def _join(items: list[str]) -> str:
+    if len(items) <= 2:
+        return " and ".join(items)
+    return ", ".join(items[:-1]) + " and " + items[-1]
+
+
+def crossing_direction_text(a) -> str:
+    """Which crossings push roots into the right half-plane (+1) and which pull them back (−1).
+
+    Generated from each crossing's ``direction`` (``sgn F′(ω_i)``); crossings
+    are ranked fastest first.
+    """
+    cs = sorted(a.crossings, key=lambda c: -c.omega)
+    if not cs:
+        return "no crossing: no root ever reaches the imaginary axis."
+    rank = {id(c): k for k, c in enumerate(cs, start=1)}
+
+    def which(d: int) -> str:
+        group = [c for c in cs if c.direction == d]
+        freqs = _join([f"{c.omega:.2f}" for c in group]) + " rad/s"
+        ranks = _join([_ordinal(rank[id(c)]) for c in group]) + " fastest"
+        sign = {1: "+1", -1: "−1"}.get(d)
+        return f"ω = {freqs} ({ranks}, direction {sign})" if d else f"ω = {freqs} ({ranks})"
+
+    dirs = {c.direction for c in cs}
+    parts = []
+    if 1 in dirs:
+        parts.append("A root pair enters the right half-plane at every delay τ_i,k of " + which(1))
+    if -1 in dirs:
+        parts.append("one leaves it at every delay of " + which(-1))
+    if 0 in dirs:
+        parts.append("roots touch the axis without crossing at " + which(0))
+    n = len(cs)
+    return (
+        f"{n} crossing frequenc{'y' if n == 1 else 'ies'}. "
+        + "; ".join(parts)
+        + ". The car is stable where the running count of right half-plane roots is zero."
+    )
+
+
+def comparison_counts_text(rows) -> str:
+    """``"41 printed numbers (+1 result ...): 13 agree ..., 21 within 3 %, 7 differ"``.
+
+    Only rows of numbers the paper prints are counted; results it states
+    without a number (status ``"not printed"``) are named apart, so the
+    status counts add up to the total.
+    """
+    printed = [r for r in rows if r.status != "not printed"]
+    unprinted = len(rows) - len(printed)
+    counts = {s: sum(r.status == s for r in printed) for s in ("agrees", "close", "differs")}
+    extra = (
+        f" (+{unprinted} result{'s' if unprinted != 1 else ''} the paper states without a number)"
+        if unprinted
+        else ""
+    )
+    return (
+        f"{len(printed)} printed numbers{extra}: {counts['agrees']} agree within the paper's "
+        f"rounding, {counts['close']} within 3 %, {counts['differs']} differ"
+    )
+
+
+def lift_off_cases(study: PaperStudy) -> list[tuple[float, float]]:
+    """Cases ``(c_r, tau)`` whose unloading ``max k1(z1 − q)`` exceeds the static wheel load."""
+    return [
+        k
+        for k, r in study.simulations.items()
+        if r.tire_liftoff_ratio is not None and r.tire_liftoff_ratio > 1.0
+    ]
+
+
+def _lift_off_text(study: PaperStudy, lift) -> str:
+    sims = study.simulations
+    peak_abs = max(r.tire_load_peak_ratio for r in sims.values())
+    known = [r for r in sims.values() if r.tire_liftoff_ratio is not None]
+    if not known:
+        return (
+            "Not in the paper: the peak |dynamic tire load| reaches "
+            f"{peak_abs:.2f} times the static wheel load (no series kept to tell "
+            "compression from unloading)."
+        )
+    head = (
+        f"Not in the paper: the dynamic tire load k1(z1 − q) unloads the tire by more than "
+        f"the static wheel load in {len(lift)} of the {len(sims)} cases"
+    )
+    if lift:
+        crs = sorted({cr for cr, _ in lift})
+        cases = "; ".join(
+            f"c_r = {cr:g} at τ = " + ", ".join(f"{t:g}" for c, t in lift if c == cr) + " s"
+            for cr in crs
+        )
+        worst = max(sims[c].tire_liftoff_ratio for c in lift)
+        head += (
+            f" ({cases}; unloading up to {worst:.2f} times the static load), so the tire would briefly leave the road "
+            "over this bump; the linear model, like the paper's, ignores lift-off"
+        )
+    else:
+        head += ": the tire stays on the road"
+    return (
+        head
+        + f". (The cases table also gives the peak |k1(z1 − q)| / static, up to {peak_abs:.2f}: "
+        "it includes the compression on the bump, so on its own it does not mean lift-off.)"
+    )
+
+
+def _later_windows_text(later, tc: float) -> str:
+    if not later:
+        return f"No delay beyond τ* = {_ms(tc)} is stable again (up to {TAU_MAX:g} s)."
+    widths = [hi - lo for lo, hi in later]
+    shrinking = all(b < a for a, b in zip(widths, widths[1:], strict=False))
+    return (
+        f"Longer delays are stable again in {len(later)} window"
+        + ("s" if len(later) > 1 else "")
+        + " the paper does not report: "
+        + "; ".join(f"{_ms(lo)} to {_ms(hi)} ({1000 * (hi - lo):.1f} ms wide)" for lo, hi in later)
+        + ". A design should not count on them: a damper there is stable only while its "
+        "delay stays inside the window"
+        + (", and the windows narrow as the delay grows." if shrinking and len(later) > 1 else ".")
+    )
+
+
 def report_blocks(study: PaperStudy, figures) -> list[Block]:
     """The report's content, in order.
 
@@ -115,7 +264,7 @@ def report_blocks(study: PaperStudy, figures) -> list[Block]:
     first = a13.crossings[0]
     di = " ∪ ".join(map(str, a13.delay_independent_gain or []))
     windows = a13.stable_delay_intervals
-    later = [w for w in windows[1:]]
+    later = list(windows[1:])
     cells = [r for r in rows if r.quantity.startswith("Table") and "growth" not in r.quantity]
     worst_cell = max(abs(r.rel_diff) for r in cells)
     t3 = [r for r in cells if r.quantity.startswith("Table 3")]
@@ -124,7 +273,7 @@ def report_blocks(study: PaperStudy, figures) -> list[Block]:
     low_share = min(
         float(study.band_powers[(n, t)].share[0]) for n in INDEX_NAMES for t in TABLE4_DELAYS
     )
-    lift = [(cr, tau) for (cr, tau), r in study.simulations.items() if r.tire_load_peak_ratio > 1.0]
+    lift = lift_off_cases(study)
     blow = study.rightmost[(CR_UNSTABLE, 0.026)].roots[0]
     b: list[Block] = []
 
@@ -147,30 +296,18 @@ def report_blocks(study: PaperStudy, figures) -> list[Block]:
                 f"c_r = 1300 N·s/m is stable only while the damper answers within "
                 f"τ* = {_ms(tc)} (the paper: 0.025 s). At τ* a wheel-hop oscillation at "
                 f"{first.frequency_hz:.2f} Hz ({first.omega:.4f} rad/s) loses its damping.",
-                f"Longer delays are stable again in {len(later)} narrow windows the paper does "
-                "not report: "
-                + "; ".join(f"{_ms(lo)} to {_ms(hi)}" for lo, hi in later)
-                + ". A design should not count on them: a few ms of extra delay leaves them.",
-                f"Tables 3 and 4 are reproduced within {100 * worst3:.1f} % (Table 3) and "
-                f"{100 * worst_cell:.1f} % (all 21 cells), with a bump the paper does not "
-                "describe (height and length fitted, see below); "
+                _later_windows_text(later, tc),
+                f"Tables 3 and 4 are reproduced within {_bound_up(100 * worst3)} % (Table 3) "
+                f"and {_bound_up(100 * worst_cell)} % (all {len(cells)} cells), with a bump "
+                "the paper does not describe (height and length fitted, see below); "
                 f"{holds} of {len(claims)} findings the paper states in words hold.",
                 f"Near the critical delay (Figs. 5-7) the 0-20 Hz band carries at least "
-                f"{100 * low_share:.2f} % of each signal's energy, as the paper says.",
+                f"{_bound_down(100 * low_share, 2)} % of each signal's energy, as the paper "
+                "says.",
                 "The paper's cos θ = −0.7192 is a misprint for −0.7692 = −c2/c_r; its critical "
                 "delay is rounded down to 1 ms.",
+                _lift_off_text(study, lift),
             ]
-            + (
-                [
-                    "Not in the paper: the peak dynamic tire load exceeds the static wheel "
-                    f"load in {len(lift)} of the 7 cases (ratio up to "
-                    f"{max(study.simulations[c].tire_load_peak_ratio for c in lift):.2f}), "
-                    "so the tire would briefly leave the road over this bump; the linear "
-                    "model, like the paper's, ignores lift-off."
-                ]
-                if lift
-                else []
-            )
         )
     )
 
@@ -204,9 +341,8 @@ def report_blocks(study: PaperStudy, figures) -> list[Block]:
             f"c_r = {CR_STABLE:g} N·s/m: F has no positive root, so no root can ever reach the "
             f"imaginary axis; the car stays stable whatever the delay "
             f"({'confirmed' if a8.delay_independent else 'NOT confirmed'}). "
-            f"c_r = {CR_UNSTABLE:g} N·s/m: four crossings. Roots enter the right half-plane "
-            "at the two faster crossings' delays (+1) and leave at the others (−1); the "
-            "car is stable where the running count is zero."
+            + f"c_r = {CR_UNSTABLE:g} N·s/m: "
+            + crossing_direction_text(a13)
         )
     )
     b.append(_table(tables["crossings"]))
@@ -314,11 +450,9 @@ def report_blocks(study: PaperStudy, figures) -> list[Block]:
     )
 
     b.append(_h2("Paper vs computed", "paper-vs-computed"))
-    counts = {s: sum(r.status == s for r in rows) for s in ("agrees", "close", "differs")}
     b.append(
         _p(
-            f"{len(rows)} printed numbers: {counts['agrees']} agree within the paper's "
-            f"rounding, {counts['close']} within 3 %, {counts['differs']} differ. "
+            comparison_counts_text(rows) + ". "
             "'rel. diff.' is (ours − paper)/|paper|. Misprints are documented with proofs "
             "in docs/paper-notes.md of the delaysusp repository."
         )
@@ -508,6 +642,41 @@ def _clean(obj):
     return obj
 
 
+def _publish_modes(out: Path) -> None:
+    """World-readable report: 0755 directories, 0644 files (mkdtemp makes 0700).
+
+    Applied to the finished temporary directory just before it is renamed into
+    place, so the report never appears at its final name with private modes.
+    """
+    os.chmod(out, 0o755)
+    for root, dirs, files in os.walk(out):
+        for d in dirs:
+            os.chmod(os.path.join(root, d), 0o755)
+        for f in files:
+            os.chmod(os.path.join(root, f), 0o644)
+
+
+def check_writable_parent(out: str | Path) -> None:
+    """Raise :class:`OSError` unless a report directory can be created at ``out``.
+
+    Probes the nearest existing ancestor of ``out`` with a temporary
+    directory, so an impossible destination fails before the study runs.
+    """
+    out = Path(out).absolute()
+    base = out.parent
+    while not base.exists():
+        if base.parent == base:
+            break
+        base = base.parent
+    if not base.is_dir():
+        raise NotADirectoryError(errno.ENOTDIR, f"{base} is not a directory")
+    try:
+        probe = tempfile.mkdtemp(prefix=f".{out.name}.probe-", dir=base)
+    except OSError as exc:
+        raise OSError(exc.errno, f"cannot create a directory in {base} ({exc.strerror})") from None
+    os.rmdir(probe)
+
+
 def write_report(
     study: PaperStudy,
     out_dir: str | Path,
@@ -580,6 +749,7 @@ def write_report(
         (tmp / "results.json").write_text(text + "\n", encoding="utf-8")
         (tmp / MARKER).write_text("written by delaysusp reproduce\n", encoding="utf-8")
         tick("results.json")
+        _publish_modes(tmp)  # the modes it keeps under its final name
         # swap: the old report moves aside, the new one takes its name, the old one goes
         if out.exists():
             old = Path(tempfile.mkdtemp(prefix=f".{out.name}.old-", dir=parent))

@@ -28,13 +28,25 @@ def run(args: argparse.Namespace) -> int:
 
     from ..plotting.report import REPORT_FIGURES
     from ..report import STUDY_STEPS, compare_with_paper, run_study
-    from ..report_html import WRITE_STEPS_AFTER_FIGURES, NotAReportError, is_replaceable
+    from ..report_html import (
+        WRITE_STEPS_AFTER_FIGURES,
+        NotAReportError,
+        check_writable_parent,
+        comparison_counts_text,
+        is_replaceable,
+    )
 
     out = Path(args.out)
-    if not is_replaceable(out):  # fail before computing for half a minute
+    # fail before computing the whole study
+    if not is_replaceable(out):
         raise CliError(
             f"{out} exists and is not a delaysusp report; choose a new or empty directory"
         )
+    try:
+        check_writable_parent(out)
+    except OSError as exc:
+        reason = exc.strerror or str(exc)
+        raise CliError(f"cannot write the report to {out}: {reason}") from None
     t0 = time.perf_counter()
     total = STUDY_STEPS + len(REPORT_FIGURES) + WRITE_STEPS_AFTER_FIGURES
     bar = tqdm(
@@ -64,17 +76,13 @@ def run(args: argparse.Namespace) -> int:
         bar.close()
     seconds = time.perf_counter() - t0
     rows = compare_with_paper(study)
-    counts = {s: sum(r.status == s for r in rows) for s in ("agrees", "close", "differs")}
     a = study.stability[1300.0]
     windows = ", ".join(f"{lo:.6f} .. {hi:.6f}" for lo, hi in a.stable_delay_intervals)
     print(f"delaysusp reproduce: report written in {seconds:.1f} s")
     print(f"  c_r = 800 N*s/m: stable for every delay: {study.stability[800.0].delay_independent}")
     print(f"  c_r = 1300 N*s/m: critical delay {study.critical_delay:.6f} s (paper: 0.025 s)")
     print(f"  c_r = 1300 N*s/m: stable delay windows [s]: {windows}")
-    print(
-        f"  paper vs computed: {len(rows)} printed numbers, {counts['agrees']} agree within "
-        f"rounding, {counts['close']} within 3 %, {counts['differs']} differ (reasons in the report)"
-    )
+    print(f"  paper vs computed: {comparison_counts_text(rows)} (reasons in the report)")
     print(f"  {len(written['files'])} files in {written['dir']}")
     print(f"  open {written['html']}")
     return 0
