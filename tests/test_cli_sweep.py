@@ -134,8 +134,18 @@ def test_overwrite_with_unreachable_scheduler_keeps_finished_rows(tmp_path, caps
     from delaysusp.cli import main
 
     out = tmp_path / "s.csv"
-    argv = ["sweep", "--x", "cr:500:600:2", "--y", "tau:0:0.01:2", "--duration", "0.5",
-            "--out", str(out), "--quiet"]
+    argv = [
+        "sweep",
+        "--x",
+        "cr:500:600:2",
+        "--y",
+        "tau:0:0.01:2",
+        "--duration",
+        "0.5",
+        "--out",
+        str(out),
+        "--quiet",
+    ]
     assert main(argv) == 0
     before = out.read_text()
     capsys.readouterr()
@@ -151,18 +161,32 @@ def test_control_stability_verdict_at_a_delay_beyond_tau_max(capsys):
 
     from delaysusp.cli import main
 
-    code = main(["control", "--law", "groundhook", "--tau", "0.07", "--tau-max", "0.05",
-                 "--no-simulate", "--json"])
+    code = main(
+        [
+            "control",
+            "--law",
+            "groundhook",
+            "--tau",
+            "0.07",
+            "--tau-max",
+            "0.05",
+            "--no-simulate",
+            "--json",
+        ]
+    )
     data = json.loads(capsys.readouterr().out)
     assert code == 0
     (row,) = data["laws"] if "laws" in data else data["rows"]
     assert row["stable_at_tau"] is True
 
 
-@pytest.mark.parametrize("argv", [
-    ["simulate", "--unsprung-mass", "1e-6", "--duration", "0.1"],
-    ["design", "--cr", "1300", "--tau", "0.03", "--law", "skyhook", "--duration", "1"],
-])
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["simulate", "--unsprung-mass", "1e-6", "--duration", "0.1"],
+        ["design", "--cr", "1300", "--tau", "0.03", "--law", "skyhook", "--duration", "1"],
+    ],
+)
 def test_impossible_requests_are_one_line_errors(capsys, argv):
     from delaysusp.cli import main
 
