@@ -131,31 +131,21 @@ def _spmv_add(mat, v, out):
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _rhs(A, B, E, bf, law, params, x, xd, w, out):
-    """``out = A x + B xd + E w + bf F``; matrices as sparse triplets."""
+def _affine(M, Md, Mw, vf, law, params, x, xd, w, out):
+    """``out = M x + Md xd + Mw w + vf F``; matrices as sparse triplets.
+
+    With ``(A, B, E, b_force)`` this is the state derivative, with
+    ``(C, C_d, D, d_force)`` the outputs.
+    """
     for r in range(out.shape[0]):
         out[r] = 0.0
-    _spmv_add(A, x, out)
-    _spmv_add(B, xd, out)
-    _spmv_add(E, w, out)
+    _spmv_add(M, x, out)
+    _spmv_add(Md, xd, out)
+    _spmv_add(Mw, w, out)
     if law != LAW_NONE:
         f = force(law, params, x, xd)
         for r in range(out.shape[0]):
-            out[r] += bf[r] * f
-
-
-@njit(cache=True, nogil=True, inline="always")
-def _outputs(C, Cd, D, df, law, params, x, xd, w, out):
-    """``out = C x + Cd xd + D w + df F``; matrices as sparse triplets."""
-    for r in range(out.shape[0]):
-        out[r] = 0.0
-    _spmv_add(C, x, out)
-    _spmv_add(Cd, xd, out)
-    _spmv_add(D, w, out)
-    if law != LAW_NONE:
-        f = force(law, params, x, xd)
-        for r in range(out.shape[0]):
-            out[r] += df[r] * f
+            out[r] += vf[r] * f
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -277,8 +267,8 @@ def integrate_kernel(
             else:
                 for k in range(n):
                     xd1[k] = x[k]
-            _rhs(A, B, E, bf, law, params, x, xd1, ws[i], Fs[i])
-            _outputs(C, Cd, D, df, law, params, x, xd1, ws[i], ys)
+            _affine(A, B, E, bf, law, params, x, xd1, ws[i], Fs[i])
+            _affine(C, Cd, D, df, law, params, x, xd1, ws[i], ys)
         k1 = Fs[i]
         iters = 1
         if overlap:
@@ -296,13 +286,13 @@ def integrate_kernel(
             if not delay:
                 for k in range(n):
                     xd2[k] = x2[k]
-            _rhs(A, B, E, bf, law, params, x2, xd2, wm[i], k2)
+            _affine(A, B, E, bf, law, params, x2, xd2, wm[i], k2)
             for k in range(n):
                 x3[k] = x[k] + 0.5 * h * k2[k]
             if not delay:
                 for k in range(n):
                     xd2[k] = x3[k]
-            _rhs(A, B, E, bf, law, params, x3, xd2, wm[i], k3)
+            _affine(A, B, E, bf, law, params, x3, xd2, wm[i], k3)
             for k in range(n):
                 x4[k] = x[k] + h * k3[k]
             if delay:
@@ -310,7 +300,7 @@ def integrate_kernel(
             else:
                 for k in range(n):
                     xd4[k] = x4[k]
-            _rhs(A, B, E, bf, law, params, x4, xd4, we[i], k4)
+            _affine(A, B, E, bf, law, params, x4, xd4, we[i], k4)
             for k in range(n):
                 X[i + 1, k] = x[k] + h / 6.0 * (k1[k] + 2.0 * k2[k] + 2.0 * k3[k] + k4[k])
             if not delay:
@@ -318,7 +308,7 @@ def integrate_kernel(
                     xd4[k] = X[i + 1, k]
             elif overlap:
                 j = _delayed(t0 + h - tau, t, X, Fs, Fe, i, jstart, phi, xd4)
-            _rhs(A, B, E, bf, law, params, X[i + 1], xd4, we[i], Fe[i])
+            _affine(A, B, E, bf, law, params, X[i + 1], xd4, we[i], Fe[i])
         # divergence check on the new node
         bad = False
         for k in range(n):
@@ -334,8 +324,8 @@ def integrate_kernel(
         elif not delay:
             for k in range(n):
                 xd2[k] = xm[k]
-        _outputs(C, Cd, D, df, law, params, xm, xd2, wm[i], ym)
-        _outputs(C, Cd, D, df, law, params, X[i + 1], xd4, we[i], ye)
+        _affine(C, Cd, D, df, law, params, xm, xd2, wm[i], ym)
+        _affine(C, Cd, D, df, law, params, X[i + 1], xd4, we[i], ye)
         for k in range(p):
             sumsq[k] += h / 6.0 * (ys[k] * ys[k] + 4.0 * ym[k] * ym[k] + ye[k] * ye[k])
             a = max(abs(ys[k]), abs(ym[k]), abs(ye[k]))
