@@ -21,10 +21,10 @@ import time  # noqa: E402
 import numpy as np  # noqa: E402
 
 from delaysusp import PAPER_TABLE2, quarter_car_dde  # noqa: E402
-from delaysusp.chart import stability_chart  # noqa: E402
-from delaysusp.grid import parse_axis  # noqa: E402
-from delaysusp.quasipoly import quarter_car_quasi_polynomial  # noqa: E402
-from delaysusp.roots import count_unstable_roots  # noqa: E402
+from delaysusp.analysis.chart import stability_chart  # noqa: E402
+from delaysusp.analysis.quasipoly import quarter_car_quasi_polynomial  # noqa: E402
+from delaysusp.analysis.roots import count_unstable_roots  # noqa: E402
+from delaysusp.model.axes import parse_axis  # noqa: E402
 
 
 def main() -> None:

@@ -24,8 +24,8 @@ import time  # noqa: E402
 import numpy as np  # noqa: E402
 
 from delaysusp import PAPER_TABLE2, quarter_car_dde  # noqa: E402
-from delaysusp.quasipoly import quarter_car_quasi_polynomial  # noqa: E402
-from delaysusp.roots import characteristic_roots  # noqa: E402
+from delaysusp.analysis.quasipoly import quarter_car_quasi_polynomial  # noqa: E402
+from delaysusp.analysis.roots import characteristic_roots  # noqa: E402
 
 
 def best_of(fn, repeat: int = 7) -> tuple[float, float]:

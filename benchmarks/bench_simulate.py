@@ -45,9 +45,9 @@ NAMES = ("body_acceleration", "suspension_travel", "tire_load")
 
 def run_delaysusp(repeats: int = 20) -> dict:
     t0 = time.perf_counter()
-    from delaysusp.model import PAPER_TABLE2
-    from delaysusp.roads import SpeedBump
-    from delaysusp.simulate import simulate
+    from delaysusp.model.quarter_car import PAPER_TABLE2
+    from delaysusp.model.roads import SpeedBump
+    from delaysusp.simulation.simulate import simulate
 
     t_import = time.perf_counter() - t0
     car, road = PAPER_TABLE2.with_adjustable_damping(CR), SpeedBump()
@@ -74,8 +74,8 @@ def _jitcdde_system():
     from jitcdde import jitcdde, t, y
     from jitcxde_common import conditional
 
-    from delaysusp.model import PAPER_TABLE2, quarter_car_dde
-    from delaysusp.roads import SpeedBump
+    from delaysusp.model.quarter_car import PAPER_TABLE2, quarter_car_dde
+    from delaysusp.model.roads import SpeedBump
 
     dde = quarter_car_dde(PAPER_TABLE2.with_adjustable_damping(CR))
     bump = SpeedBump()
@@ -164,10 +164,10 @@ def main() -> None:
         return
 
     sys.path.insert(0, str(ROOT / "src"))
-    from delaysusp._mos import method_of_steps
-    from delaysusp.model import PAPER_TABLE2, quarter_car_dde
-    from delaysusp.roads import SpeedBump
-    from delaysusp.simulate import simulate_batch
+    from delaysusp.model.quarter_car import PAPER_TABLE2, quarter_car_dde
+    from delaysusp.model.roads import SpeedBump
+    from delaysusp.simulation._mos import method_of_steps
+    from delaysusp.simulation.simulate import simulate_batch
 
     print(f"cores: {os.cpu_count()} (shared with other jobs: timings may be inflated)")
     print(f"case: c_r = {CR:g} N*s/m, tau = {TAU:g} s, speed bump (defaults), T = {T:g} s\n")

@@ -2,7 +2,7 @@
 
 Grid: ``cr`` 500..1500 N*s/m x ``tau`` 0..0.1 s, the paper's Table 2 car, the
 default speed bump (10 km/h), the constant law with the ideal delayed force
-(the paper's model), every index of :data:`delaysusp.sweep.INDEX_COLUMNS`
+(the paper's model), every index of :data:`delaysusp.studies.sweep.INDEX_COLUMNS`
 including the W_k weighted comfort, rows written to a CSV as they finish.
 
 Printed: wall time and simulations per second of the full sweep on all
@@ -21,11 +21,11 @@ import tempfile
 import time
 from pathlib import Path
 
-from delaysusp.control import ConstantDamping
-from delaysusp.grid import parse_axis
-from delaysusp.model import PAPER_TABLE2
-from delaysusp.roads import SpeedBump
-from delaysusp.sweep import SweepSpec, run_chunk, run_sweep
+from delaysusp.model.axes import parse_axis
+from delaysusp.model.quarter_car import PAPER_TABLE2
+from delaysusp.model.roads import SpeedBump
+from delaysusp.simulation.laws import ConstantDamping
+from delaysusp.studies.sweep import SweepSpec, run_chunk, run_sweep
 
 
 def main() -> None:

@@ -26,7 +26,7 @@ def reproduced(tmp_path_factory):
 
 @pytest.fixture(scope="session")
 def study():
-    """One :func:`delaysusp.report.run_study` (the same study ``reproduce`` writes)."""
-    from delaysusp.report import run_study
+    """One :func:`delaysusp.studies.paper.run_study` (the same study ``reproduce`` writes)."""
+    from delaysusp.studies.paper import run_study
 
     return run_study()

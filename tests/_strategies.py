@@ -2,7 +2,7 @@
 
 from hypothesis import strategies as st
 
-from delaysusp.model import QuarterCar
+from delaysusp.model.quarter_car import QuarterCar
 
 
 def quarter_cars(

@@ -7,11 +7,11 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 
 from delaysusp import PAPER_TABLE2
-from delaysusp.chart import stability_chart
-from delaysusp.grid import parse_axis
-from delaysusp.model import quarter_car_dde
-from delaysusp.roots import count_unstable_roots
-from delaysusp.stability import quarter_car_stability
+from delaysusp.analysis.chart import stability_chart
+from delaysusp.analysis.roots import count_unstable_roots
+from delaysusp.analysis.stability import quarter_car_stability
+from delaysusp.model.axes import parse_axis
+from delaysusp.model.quarter_car import quarter_car_dde
 
 from ._strategies import quarter_cars
 

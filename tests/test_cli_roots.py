@@ -8,9 +8,9 @@ import json
 import numpy as np
 import pytest
 
+from delaysusp.analysis.quasipoly import quarter_car_quasi_polynomial
 from delaysusp.cli import main
-from delaysusp.model import PAPER_TABLE2
-from delaysusp.quasipoly import quarter_car_quasi_polynomial
+from delaysusp.model.quarter_car import PAPER_TABLE2
 
 
 def run(capsys, *argv):

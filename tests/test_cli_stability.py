@@ -43,8 +43,8 @@ def test_json_has_the_public_keys(capsys):
 def test_every_reported_window_is_stable_by_argument_principle(capsys):
     code, out, _ = run(capsys, "stability", "--cr", "1300", "--tau-max", "0.5", "--json")
     data = json.loads(out)
-    from delaysusp.model import QuarterCar, quarter_car_dde
-    from delaysusp.quasipoly import quasi_polynomial_from_dde
+    from delaysusp.analysis.quasipoly import quasi_polynomial_from_dde
+    from delaysusp.model.quarter_car import QuarterCar, quarter_car_dde
 
     qp = quasi_polynomial_from_dde(quarter_car_dde(QuarterCar(**data["model"])))
     for lo, hi in data["stable_delay_intervals"]:

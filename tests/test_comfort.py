@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from delaysusp.comfort import weighted_rms, weighted_rms_from_psd, wk_weighting
+from delaysusp.signals.comfort import weighted_rms, weighted_rms_from_psd, wk_weighting
 
 # ISO 2631-1:1997 Table 3, W_k weighting factors (x 1000 in the standard), at the
 # nominal one-third-octave frequencies [Hz].

@@ -5,7 +5,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from delaysusp.control import (
+from delaysusp.analysis.roots import count_unstable_roots
+from delaysusp.analysis.stability import quarter_car_stability
+from delaysusp.model.quarter_car import PAPER_TABLE2, quarter_car_dde
+from delaysusp.model.roads import SpeedBump
+from delaysusp.simulation.integrate import integrate_dde
+from delaysusp.simulation.laws import (
     ConstantDamping,
     Groundhook,
     HybridSkyGround,
@@ -17,11 +22,6 @@ from delaysusp.control import (
     make_law,
     simulate_law,
 )
-from delaysusp.integrate import integrate_dde
-from delaysusp.model import PAPER_TABLE2, quarter_car_dde
-from delaysusp.roads import SpeedBump
-from delaysusp.roots import count_unstable_roots
-from delaysusp.stability import quarter_car_stability
 
 CAR = PAPER_TABLE2
 LINEAR = [

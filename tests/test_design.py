@@ -7,10 +7,10 @@ import math
 import numpy as np
 import pytest
 
-from delaysusp.control import ConstantDamping, Skyhook, law_stability, simulate_law
-from delaysusp.design import comfort_vs_delay, design, evaluate, pareto_front
-from delaysusp.model import PAPER_TABLE2
-from delaysusp.roads import KMH, ISO8608Road, SpeedBump
+from delaysusp.model.quarter_car import PAPER_TABLE2
+from delaysusp.model.roads import KMH, ISO8608Road, SpeedBump
+from delaysusp.simulation.laws import ConstantDamping, Skyhook, law_stability, simulate_law
+from delaysusp.studies.design import comfort_vs_delay, design, evaluate, pareto_front
 
 CAR = PAPER_TABLE2
 ROAD = ISO8608Road("C", 50 * KMH, 0)
@@ -27,7 +27,7 @@ def test_design_beats_the_paper_setting_under_the_same_limits():
     assert res.improvement_over_paper > 0.05
     # independent re-evaluation of the recommended setting
     r = simulate_law(CAR, res.best.law, 0.02, ROAD, 4.0)
-    from delaysusp.comfort import weighted_rms
+    from delaysusp.signals.comfort import weighted_rms
 
     assert weighted_rms(r.signals["body_acceleration"], r.dt) == pytest.approx(
         res.best.comfort, rel=1e-4

@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from delaysusp.grid import canonical_parameter, parse_axis
+from delaysusp.model.axes import canonical_parameter, parse_axis
 
 
 def test_inclusive_count_points():

@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
-from delaysusp.indices import envelope_growth_rate, peak, rms, tire_load_ratio
-from delaysusp.model import PAPER_TABLE2
-from delaysusp.roads import SineRoad
-from delaysusp.simulate import simulate
+from delaysusp.model.quarter_car import PAPER_TABLE2
+from delaysusp.model.roads import SineRoad
+from delaysusp.signals.indices import envelope_growth_rate, peak, rms, tire_load_ratio
+from delaysusp.simulation.simulate import simulate
 
 
 def test_rms_of_sine_over_whole_periods():

@@ -5,7 +5,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from delaysusp.model import PAPER_TABLE2, LinearDDE, QuarterCar, quarter_car_dde
+from delaysusp.model.dde import LinearDDE
+from delaysusp.model.quarter_car import PAPER_TABLE2, QuarterCar, quarter_car_dde
 
 GOOD = dict(
     sprung_mass=350.0,

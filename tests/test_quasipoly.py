@@ -3,12 +3,13 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from delaysusp.model import PAPER_TABLE2, LinearDDE, QuarterCar, quarter_car_dde
-from delaysusp.quasipoly import (
+from delaysusp.analysis.quasipoly import (
     QuasiPolynomial,
     quarter_car_quasi_polynomial,
     quasi_polynomial_from_dde,
 )
+from delaysusp.model.dde import LinearDDE
+from delaysusp.model.quarter_car import PAPER_TABLE2, QuarterCar, quarter_car_dde
 
 from ._independent import quasi_polynomial_value
 

@@ -2,7 +2,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from delaysusp.realroots import real_roots
+from delaysusp.analysis.realroots import real_roots
 
 
 @settings(max_examples=150, deadline=None)

@@ -13,20 +13,20 @@ import numpy as np
 import pytest
 
 from delaysusp.cli import main
-from delaysusp.report import (
+from delaysusp.report.html import MARKER, NotAReportError, write_report
+from delaysusp.studies.paper import (
     PAPER_TABLE3,
     PAPER_TABLE4,
     PAPER_TABLE4_GROWTH,
     compare_with_paper,
     paper_claims,
 )
-from delaysusp.report_html import MARKER, NotAReportError, write_report
 
 from ._report_fixture import reproduced, study  # noqa: F401  (session fixtures)
 
 # The paper's printed strings, copied from its Tables 3 and 4 (Wang, Luo & Zhang 2023,
 # /work/shared/paper/*.txt) with the digit-group spaces removed ("0.755 4" -> "0.7554").
-# Pinned here, not taken from delaysusp.report, so a wrong constant cannot check itself.
+# Pinned here, not taken from delaysusp.studies.paper, so a wrong constant cannot check itself.
 PRINTED_TABLE3 = {
     0.0: ("0.7554", "0.0036", "381.3165"),
     0.4: ("0.7260", "0.0061", "588.0177"),
@@ -88,7 +88,7 @@ def test_every_csv_has_header_and_rows(reproduced):  # noqa: F811
 
 
 def test_csv_cells_of_numpy_scalars():
-    from delaysusp.report import Column, Table
+    from delaysusp.studies.paper import Column, Table
 
     t = Table(
         "x",
@@ -249,8 +249,8 @@ def test_refuses_to_replace_a_directory_that_is_not_a_report(tmp_path, capsys):
 
 
 def _summary(study):  # noqa: F811
-    from delaysusp.plotting.report import REPORT_FIGURES
-    from delaysusp.report_html import report_blocks
+    from delaysusp.report.figures import REPORT_FIGURES
+    from delaysusp.report.html import report_blocks
 
     return report_blocks(study, REPORT_FIGURES)
 
@@ -280,8 +280,8 @@ def test_lift_off_sentence_counts_unloading_from_the_series(study, reproduced): 
 
 
 def test_crossing_sentence_names_the_right_frequencies(study):  # noqa: F811
-    from delaysusp.model import quarter_car_dde
-    from delaysusp.roots import count_unstable_roots
+    from delaysusp.analysis.roots import count_unstable_roots
+    from delaysusp.model.quarter_car import quarter_car_dde
 
     a = study.stability[1300.0]
     dde = quarter_car_dde(study.case_car(1300.0))
@@ -356,10 +356,10 @@ def test_comparison_counts_add_up(reproduced):  # noqa: F811
 
 
 def test_random_road_aw_resolves_the_peak_near_the_critical_delay(reproduced):  # noqa: F811
-    from delaysusp.comfort import weighted_rms_from_psd
-    from delaysusp.model import PAPER_TABLE2
-    from delaysusp.response import quarter_car_frequency_response
-    from delaysusp.roads import KMH, ISO8608Road
+    from delaysusp.analysis.response import quarter_car_frequency_response
+    from delaysusp.model.quarter_car import PAPER_TABLE2
+    from delaysusp.model.roads import KMH, ISO8608Road
+    from delaysusp.signals.comfort import weighted_rms_from_psd
 
     out, _, _ = reproduced
     rows = list(csv.DictReader((out / "comfort.csv").open(encoding="utf-8")))
@@ -383,12 +383,12 @@ def test_report_is_world_readable(reproduced):  # noqa: F811
 
 
 def test_impossible_destination_fails_before_the_study(tmp_path, capsys, monkeypatch):
-    import delaysusp.report
+    import delaysusp.studies.paper
 
     def boom(*a, **k):
         raise AssertionError("the study must not run")
 
-    monkeypatch.setattr(delaysusp.report, "run_study", boom)
+    monkeypatch.setattr(delaysusp.studies.paper, "run_study", boom)
     blocker = tmp_path / "file"
     blocker.write_text("x")
     targets = [blocker / "sub" / "rep"]

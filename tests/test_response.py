@@ -5,8 +5,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from delaysusp.model import PAPER_TABLE2
-from delaysusp.response import quarter_car_frequency_response
+from delaysusp.analysis.response import quarter_car_frequency_response
+from delaysusp.model.quarter_car import PAPER_TABLE2
 
 
 def laplace_eq1(car, tau, f):
@@ -50,8 +50,8 @@ def test_static_limits():
 @pytest.mark.parametrize("f", [1.2, 5.0, 14.0])
 def test_matches_steady_state_of_a_long_simulation(f):
     """|H(i w)| and phase vs a least-squares sine fit of a simulated steady state (stable case)."""
-    from delaysusp.roads import SineRoad
-    from delaysusp.simulate import simulate
+    from delaysusp.model.roads import SineRoad
+    from delaysusp.simulation.simulate import simulate
 
     car = PAPER_TABLE2.with_adjustable_damping(1300.0)
     tau, amplitude = 0.02, 0.01
@@ -69,9 +69,9 @@ def test_matches_steady_state_of_a_long_simulation(f):
 
 def test_weighted_comfort_from_simulation_and_from_response_agree():
     """ISO 2631 a_w of a simulated sine response == |W_k(f)| |H(f)| A / sqrt(2)."""
-    from delaysusp.comfort import weighted_rms, wk_weighting
-    from delaysusp.roads import SineRoad
-    from delaysusp.simulate import simulate
+    from delaysusp.model.roads import SineRoad
+    from delaysusp.signals.comfort import weighted_rms, wk_weighting
+    from delaysusp.simulation.simulate import simulate
 
     car = PAPER_TABLE2
     f, amplitude, tau = 4.0, 0.005, 0.3
@@ -85,9 +85,9 @@ def test_weighted_comfort_from_simulation_and_from_response_agree():
 
 def test_iso8608_comfort_against_an_independent_integration():
     """a_w from the library vs a fine linear-grid integral of the Laplace solution of eq. (1)."""
-    from delaysusp.comfort import wk_weighting
-    from delaysusp.response import iso8608_weighted_rms
-    from delaysusp.roads import ISO8608_GD_N0, KMH, ISO8608Road
+    from delaysusp.analysis.response import iso8608_weighted_rms
+    from delaysusp.model.roads import ISO8608_GD_N0, KMH, ISO8608Road
+    from delaysusp.signals.comfort import wk_weighting
 
     car, tau = PAPER_TABLE2.with_adjustable_damping(1300.0), 0.025  # sharp peak near tau*
     road = ISO8608Road("C", 50 * KMH, 0)

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from delaysusp.roads import (
+from delaysusp.model.roads import (
     ISO8608_GD_N0,
     KMH,
     ISO8608Road,

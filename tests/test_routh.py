@@ -3,9 +3,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from delaysusp.model import PAPER_TABLE2
-from delaysusp.quasipoly import quarter_car_quasi_polynomial
-from delaysusp.routh import routh_table
+from delaysusp.analysis.quasipoly import quarter_car_quasi_polynomial
+from delaysusp.analysis.routh import routh_table
+from delaysusp.model.quarter_car import PAPER_TABLE2
 
 
 @settings(max_examples=200, deadline=None)

@@ -7,14 +7,14 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from delaysusp.model import PAPER_TABLE2, QuarterCar, quarter_car_dde
-from delaysusp.quasipoly import QuasiPolynomial, quasi_polynomial_from_dde
-from delaysusp.stability import (
+from delaysusp.analysis.quasipoly import QuasiPolynomial, quasi_polynomial_from_dde
+from delaysusp.analysis.stability import (
     analyze_delay_stability,
     delay_independent_gain_intervals,
     quarter_car_stability,
     zero_delay_stable_gains,
 )
+from delaysusp.model.quarter_car import PAPER_TABLE2, QuarterCar, quarter_car_dde
 
 from ._independent import rhp_zero_count
 from ._strategies import quarter_cars

@@ -5,12 +5,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from delaysusp.comfort import weighted_rms, weighted_rms_fast
-from delaysusp.control import ConstantDamping, Skyhook, simulate_law
-from delaysusp.grid import parse_axis
-from delaysusp.model import PAPER_TABLE2
-from delaysusp.roads import SpeedBump
-from delaysusp.sweep import INDEX_COLUMNS, SweepSpec, read_sweep, run_sweep
+from delaysusp.model.axes import parse_axis
+from delaysusp.model.quarter_car import PAPER_TABLE2
+from delaysusp.model.roads import SpeedBump
+from delaysusp.signals.comfort import weighted_rms, weighted_rms_fast
+from delaysusp.simulation.laws import ConstantDamping, Skyhook, simulate_law
+from delaysusp.studies.sweep import INDEX_COLUMNS, SweepSpec, read_sweep, run_sweep
 
 
 def _spec(nx=4, ny=3, law=None, duration=2.0):

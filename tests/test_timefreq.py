@@ -3,7 +3,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from delaysusp.timefreq import (
+from delaysusp.signals.timefreq import (
     band_power,
     default_bands,
     parse_bands,

@@ -5,10 +5,10 @@ from __future__ import annotations
 import argparse
 import sys
 
-from ..chart import stability_chart
-from ..fileio import atomic_write_text
-from ..grid import parse_axis
-from ..progress import progress
+from .._util.fileio import atomic_write_text
+from .._util.progress import progress
+from ..analysis.chart import stability_chart
+from ..model.axes import parse_axis
 from .common import (
     CliError,
     add_model_options,

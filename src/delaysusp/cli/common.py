@@ -9,8 +9,8 @@ import sys
 from collections.abc import Callable
 from typing import Any
 
-from ..config import MODEL_KEYS, ConfigError, load_config
-from ..model import PAPER_TABLE2, QuarterCar
+from ..model.quarter_car import PAPER_TABLE2, QuarterCar
+from .config import MODEL_KEYS, ConfigError, load_config
 
 __all__ = [
     "CliError",

@@ -8,9 +8,16 @@ from __future__ import annotations
 import argparse
 from dataclasses import replace
 
-from ..comfort import weighted_rms_fast
-from ..control import LAWS, ControlLaw, law_stability, law_stability_chart, make_law, simulate_law
-from ..grid import parse_axis
+from ..model.axes import parse_axis
+from ..signals.comfort import weighted_rms_fast
+from ..simulation.laws import (
+    LAWS,
+    ControlLaw,
+    law_stability,
+    law_stability_chart,
+    make_law,
+    simulate_law,
+)
 from .common import (
     CliError,
     add_model_options,
@@ -185,7 +192,7 @@ def run(args: argparse.Namespace) -> int:
         if st is None:
             print(f"  {law['law']:<13}  {gain:<7g}  (switching law: no linear analysis)")
             continue
-        from ..stability import GainInterval
+        from ..analysis.stability import GainInterval
 
         ivs = [GainInterval(**d) for d in st["delay_independent_gain_detail"]]
         crit = st["critical_delay"]
@@ -244,7 +251,7 @@ def _chart(args, car, names) -> int:
     chart = law_stability_chart(car, law, ga.values, ta.values)
     try:
         if args.csv:
-            from ..fileio import atomic_write_text
+            from .._util.fileio import atomic_write_text
 
             atomic_write_text(args.csv, chart.to_csv())
         if args.plot:

@@ -6,8 +6,8 @@ import argparse
 
 import numpy as np
 
-from ..control import ConstantDamping, OnOffSkyhook
-from ..design import DesignConstraints, comfort_vs_delay, design, pareto_front
+from ..simulation.laws import ConstantDamping, OnOffSkyhook
+from ..studies.design import DesignConstraints, comfort_vs_delay, design, pareto_front
 from .common import (
     CliError,
     add_model_options,

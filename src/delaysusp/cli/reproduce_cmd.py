@@ -26,15 +26,15 @@ def configure(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
-    from ..plotting.report import REPORT_FIGURES
-    from ..report import STUDY_STEPS, compare_with_paper, run_study
-    from ..report_html import (
+    from ..report.figures import REPORT_FIGURES
+    from ..report.html import (
         WRITE_STEPS_AFTER_FIGURES,
         NotAReportError,
         check_writable_parent,
         comparison_counts_text,
         is_replaceable,
     )
+    from ..studies.paper import STUDY_STEPS, compare_with_paper, run_study
 
     out = Path(args.out)
     # fail before computing the whole study
@@ -63,7 +63,7 @@ def run(args: argparse.Namespace) -> int:
         bar.set_postfix_str(label, refresh=False)
         bar.update()
 
-    from ..report_html import write_report
+    from ..report.html import write_report
 
     try:
         study = run_study(on_step=tick)

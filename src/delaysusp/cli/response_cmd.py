@@ -6,9 +6,13 @@ import argparse
 
 import numpy as np
 
-from ..response import FrequencyResponse, iso8608_weighted_rms, quarter_car_frequency_response
-from ..roads import KMH, ISO8608Road
-from ..stability import quarter_car_stability
+from ..analysis.response import (
+    FrequencyResponse,
+    iso8608_weighted_rms,
+    quarter_car_frequency_response,
+)
+from ..analysis.stability import quarter_car_stability
+from ..model.roads import KMH, ISO8608Road
 from .common import (
     CliError,
     add_model_options,

@@ -5,11 +5,11 @@ from __future__ import annotations
 import argparse
 import math
 
-from ..fileio import atomic_write_text
-from ..grid import parse_axis
-from ..model import quarter_car_dde
-from ..progress import progress
-from ..roots import CharacteristicRoots, characteristic_roots
+from .._util.fileio import atomic_write_text
+from .._util.progress import progress
+from ..analysis.roots import CharacteristicRoots, characteristic_roots
+from ..model.axes import parse_axis
+from ..model.quarter_car import quarter_car_dde
 from .common import (
     CliError,
     add_model_options,
@@ -75,7 +75,7 @@ def format_table(result: CharacteristicRoots, cr: float) -> str:
 
 
 def _run_locus(args, car) -> int:
-    from ..stability import quarter_car_stability
+    from ..analysis.stability import quarter_car_stability
 
     try:
         axis = parse_axis(args.locus)
@@ -83,7 +83,7 @@ def _run_locus(args, car) -> int:
         raise CliError(f"--locus: {exc}") from None
     if not axis.is_delay:
         raise CliError(f"--locus must be a tau axis, got {axis.name!r}")
-    from ..locus import root_locus
+    from ..analysis.locus import root_locus
 
     locus = root_locus(
         quarter_car_dde(car),

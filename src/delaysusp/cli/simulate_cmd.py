@@ -11,9 +11,8 @@ import argparse
 import io
 import math
 
-from ..fileio import atomic_write_text
-from ..integrate import DEFAULT_STATE_BOUND
-from ..roads import (
+from .._util.fileio import atomic_write_text
+from ..model.roads import (
     KMH,
     ISO8608Road,
     ProfileRoad,
@@ -23,7 +22,8 @@ from ..roads import (
     StepRoad,
     SweptSineRoad,
 )
-from ..simulate import SIGNAL_UNITS, SimulationResult, simulate
+from ..simulation.integrate import DEFAULT_STATE_BOUND
+from ..simulation.simulate import SIGNAL_UNITS, SimulationResult, simulate
 from .common import (
     CliError,
     add_model_options,
@@ -305,7 +305,7 @@ def format_summary(results: list[SimulationResult]) -> str:
 
 def _linearly_stable(result: SimulationResult) -> bool:
     """Exact verdict of the stability analysis for the run's car and delay."""
-    from ..stability import quarter_car_stability
+    from ..analysis.stability import quarter_car_stability
 
     tau = result.tau
     return quarter_car_stability(result.car, max(tau, 1e-6)).is_stable_at(tau)
@@ -313,7 +313,7 @@ def _linearly_stable(result: SimulationResult) -> bool:
 
 def _comfort(result: SimulationResult) -> float | None:
     """ISO 2631-1 W_k-weighted RMS body acceleration [m/s^2]; None if diverged or too short."""
-    from ..comfort import weighted_rms
+    from ..signals.comfort import weighted_rms
 
     acc = result.signals.get("body_acceleration")
     if result.diverged or acc is None or acc.size < 2:
@@ -327,13 +327,13 @@ def run(args: argparse.Namespace) -> int:
     taus = taus_from_args(args)
     dt = args.dt
     if dt is None and len(taus) > 1:  # one time axis for the figure and the CSV
-        from ..integrate import default_step
-        from ..model import quarter_car_dde
+        from ..model.quarter_car import quarter_car_dde
+        from ..simulation.integrate import default_step
 
         dde = quarter_car_dde(car)
         dt = min(default_step(dde, t, road.max_frequency, args.duration) for t in taus)
     keep = True  # series are needed for the ISO 2631 weighting; one run's series are small
-    from ..progress import progress
+    from .._util.progress import progress
 
     results = []
     for tau in progress(taus, total=len(taus), desc="simulate", quiet=args.quiet or len(taus) < 2):

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from ..stability import StabilityAnalysis, quarter_car_stability
+from ..analysis.stability import StabilityAnalysis, quarter_car_stability
 from .common import add_model_options, add_output_options, model_from_args, number, print_json
 
 NAME = "stability"

@@ -15,8 +15,8 @@ import math
 
 import numpy as np
 
-from ..grid import parse_axis
-from ..sweep import SweepSpec, run_sweep
+from ..model.axes import parse_axis
+from ..studies.sweep import SweepSpec, run_sweep
 from .common import (
     CliError,
     add_model_options,

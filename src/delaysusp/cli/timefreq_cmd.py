@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import argparse
 
-from ..timefreq import parse_bands
-from ..timefreq_study import SIGNALS, TimeFrequencyResult, time_frequency_study
+from ..signals.timefreq import parse_bands
+from ..studies.timefreq import SIGNALS, TimeFrequencyResult, time_frequency_study
 from .common import (
     CliError,
     add_model_options,

@@ -15,7 +15,7 @@ def save_figure(fig, path: str | Path, *, dpi: int = 130) -> Path:
     """Write ``fig`` atomically to ``path`` (format from the suffix: png, svg, pdf) and close it."""
     import matplotlib.pyplot as plt
 
-    from ..fileio import atomic_write
+    from .._util.fileio import atomic_write
 
     path = Path(path)
     fmt = path.suffix.lstrip(".").lower() or "png"

@@ -11,7 +11,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.colors import BoundaryNorm, ListedColormap  # noqa: E402
 
-from ..chart import StabilityChart  # noqa: E402
+from ..analysis.chart import StabilityChart  # noqa: E402
 
 __all__ = ["plot_stability_chart"]
 

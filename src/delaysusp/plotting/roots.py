@@ -8,9 +8,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from ..locus import RootLocus  # noqa: E402
-from ..roots import CharacteristicRoots  # noqa: E402
-from ..stability import StabilityAnalysis  # noqa: E402
+from ..analysis.locus import RootLocus  # noqa: E402
+from ..analysis.roots import CharacteristicRoots  # noqa: E402
+from ..analysis.stability import StabilityAnalysis  # noqa: E402
 
 __all__ = ["plot_roots", "plot_spectral_abscissa"]
 

@@ -10,8 +10,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from ..response import FrequencyResponse  # noqa: E402
-from ..timefreq import BandPower, Spectrogram  # noqa: E402
+from ..analysis.response import FrequencyResponse  # noqa: E402
+from ..signals.timefreq import BandPower, Spectrogram  # noqa: E402
 
 __all__ = ["plot_spectrograms", "plot_band_power", "plot_frequency_response"]
 

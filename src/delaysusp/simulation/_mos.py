@@ -1,7 +1,7 @@
 """Independent tight-tolerance reference: method of steps with ``scipy.integrate.solve_ivp``.
 
 Slow (Python right-hand side), for verification only: tests and the
-benchmark compare :mod:`delaysusp.integrate` against it. The interval is cut
+benchmark compare :mod:`delaysusp.simulation.integrate` against it. The interval is cut
 at every multiple of ``tau``, at the input's breakpoints and at their
 delay-propagated copies; on each piece ``x(t - tau)`` comes from the dense
 output (DOP853's 7th-order interpolant) of pieces already solved, so the
@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from .model import LinearDDE
+from ..model.dde import LinearDDE
 
 __all__ = ["MosSolution", "method_of_steps"]
 

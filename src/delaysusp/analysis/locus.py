@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
-from .model import LinearDDE
+from ..model.dde import LinearDDE
 from .quasipoly import QuasiPolynomial
 from .roots import characteristic_roots
 

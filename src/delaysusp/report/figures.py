@@ -1,4 +1,4 @@
-"""Figures of the reproduction report (:mod:`delaysusp.report`): matplotlib, Agg backend."""
+"""Figures of the reproduction report (:mod:`delaysusp.studies.paper`): matplotlib, Agg backend."""
 
 from __future__ import annotations
 
@@ -11,8 +11,13 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from ..indices import INDEX_NAMES  # noqa: E402
-from ..report import (  # noqa: E402
+from ..plotting.chart import plot_stability_chart  # noqa: E402
+from ..plotting.roots import plot_spectral_abscissa  # noqa: E402
+from ..plotting.timefreq import plot_band_power, plot_frequency_response, plot_spectrograms  # noqa: E402
+from ..plotting.timeseries import plot_time_series  # noqa: E402
+from ..signals.indices import INDEX_NAMES  # noqa: E402
+from ..signals.timefreq import Spectrogram  # noqa: E402
+from ..studies.paper import (  # noqa: E402
     CR_STABLE,
     CR_UNSTABLE,
     SIGNAL_TITLES,
@@ -21,11 +26,6 @@ from ..report import (  # noqa: E402
     TABLE4_DELAYS,
     PaperStudy,
 )
-from ..timefreq import Spectrogram  # noqa: E402
-from .chart import plot_stability_chart  # noqa: E402
-from .roots import plot_spectral_abscissa  # noqa: E402
-from .timefreq import plot_band_power, plot_frequency_response, plot_spectrograms  # noqa: E402
-from .timeseries import plot_time_series  # noqa: E402
 
 __all__ = ["ReportFigure", "REPORT_FIGURES", "save_report_figures"]
 

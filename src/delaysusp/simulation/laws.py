@@ -30,13 +30,13 @@ Two dampers realise a demand:
   ``F = clip(F*, c_min v, c_max v)`` (``F = c_min v`` when the demand has the
   wrong sign). Then ``F v >= c_min v^2 >= 0``: the damper never does positive
   work, and the system is nonlinear (simulated with the same integrator,
-  kernel laws 3 and 4 of :mod:`delaysusp._kernel`).
+  kernel laws 3 and 4 of :mod:`delaysusp.simulation._kernel`).
 * ``semiactive=False``: the ideal delayed force ``F = F*`` -- the paper's
-  model. Linear laws then are a :class:`~delaysusp.model.LinearDDE` with
+  model. Linear laws then are a :class:`~delaysusp.model.quarter_car.LinearDDE` with
   ``B = b_force g_d^T``, whose characteristic function is again
   ``P(s) + g Q1(s) exp(-s tau)`` with ``P = det(sI - A)`` independent of the
   gain ``g``; :func:`law_stability` and :func:`law_stability_chart` apply the
-  exact analysis of :mod:`delaysusp.stability` to it.
+  exact analysis of :mod:`delaysusp.analysis.stability` to it.
 
 The passive system cannot diverge: with the road flat, the energy
 ``E = m2 z2'^2/2 + m1 z1'^2/2 + k2 (z2 - z1)^2/2 + k1 (z1 - q)^2/2`` [J] obeys
@@ -64,15 +64,16 @@ from typing import ClassVar, Literal
 
 import numpy as np
 
-from .integrate import ForceLaw, default_step
-from .model import LinearDDE, QuarterCar, quarter_car_dde
-from .quasipoly import QuasiPolynomial, quasi_polynomial_from_dde
-from .stability import (
+from ..analysis.quasipoly import QuasiPolynomial, quasi_polynomial_from_dde
+from ..analysis.stability import (
     GainInterval,
     StabilityAnalysis,
     analyze_delay_stability,
     delay_independent_gain_intervals,
 )
+from ..model.dde import LinearDDE
+from ..model.quarter_car import QuarterCar, quarter_car_dde
+from .integrate import ForceLaw, default_step
 
 __all__ = [
     "ControlLaw",
@@ -152,7 +153,7 @@ class ControlLaw:
     semiactive: bool = True
 
     name: ClassVar[str] = "law"
-    #: Law parameters that sweeps may vary (canonical names of :mod:`delaysusp.grid`).
+    #: Law parameters that sweeps may vary (canonical names of :mod:`delaysusp.model.axes`).
     parameters: ClassVar[tuple[str, ...]] = ("c_min", "c_max")
     linear_law: ClassVar[bool] = True
 
@@ -209,7 +210,7 @@ class ControlLaw:
         """Closed loop of the ideal law: ``x' = A x + b_force g_d^T x(t - tau) + E q``.
 
         ``A``, ``E``, the outputs and the names come from
-        :func:`~delaysusp.model.quarter_car_dde` (the car's own ``c_r`` is
+        :func:`~delaysusp.model.quarter_car.quarter_car_dde` (the car's own ``c_r`` is
         replaced by the law); body acceleration gets ``-g_d^T / m2`` on the
         delayed state.
         """
@@ -233,7 +234,7 @@ class ControlLaw:
         )
 
     def force_law(self, car: QuarterCar) -> ForceLaw:
-        """The delayed force for :func:`~delaysusp.integrate.integrate_dde` on the car with ``c_r = 0``.
+        """The delayed force for :func:`~delaysusp.simulation.integrate.integrate_dde` on the car with ``c_r = 0``.
 
         Ideal linear laws give kernel law 1 with infinite bounds (equal to
         :meth:`linear_dde`); semi-active ones kernel law 3 (passive band).
@@ -250,7 +251,7 @@ class ControlLaw:
         return self.ideal()
 
     def with_parameter(self, parameter: str, value: float) -> ControlLaw:
-        """A copy with one law parameter changed (canonical names of :mod:`delaysusp.grid`)."""
+        """A copy with one law parameter changed (canonical names of :mod:`delaysusp.model.axes`)."""
         if parameter == "gain":
             return self.with_gain(value)
         if parameter not in self.parameters:
@@ -670,7 +671,7 @@ def simulate_law(
     """Simulate the quarter car with ``law`` acting through the delayed damper.
 
     The car's own ``c_r`` is replaced by the law. Keyword arguments go to
-    :func:`~delaysusp.simulate.simulate` (``output_series``, ``state_bound``, ...).
+    :func:`~delaysusp.simulation.simulate.simulate` (``output_series``, ``state_bound``, ...).
 
     Returns
     -------

@@ -1,16 +1,16 @@
 """Time-domain simulation of the delayed quarter car over a road, and batches of them.
 
 :func:`simulate` integrates eq. (1) of [1]_ (through
-:func:`~delaysusp.model.quarter_car_dde` and
-:func:`~delaysusp.integrate.integrate_dde`) over a road from
-:mod:`delaysusp.roads` and returns the section-4 performance indices (RMS and
+:func:`~delaysusp.model.quarter_car.quarter_car_dde` and
+:func:`~delaysusp.simulation.integrate.integrate_dde`) over a road from
+:mod:`delaysusp.model.roads` and returns the section-4 performance indices (RMS and
 peak of body acceleration, suspension travel and dynamic tire load) with the
 series. :func:`simulate_batch` runs many parameter sets (any model field and
 ``tau``) on all cores: the compiled kernel releases the GIL, so a thread pool
 runs one simulation per core with no copying, and only the indices come back
 unless series are asked for (memory grows with the batch, not with the steps).
 
-The default step (:func:`~delaysusp.integrate.default_step`) comes from the
+The default step (:func:`~delaysusp.simulation.integrate.default_step`) comes from the
 fastest mode and ``tau``; results are then within 1e-4 (relative) of a
 converged reference, which the tests check against an independent
 ``solve_ivp`` method-of-steps solution.
@@ -31,7 +31,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .indices import INDEX_NAMES
+from ..model.quarter_car import QUARTER_CAR_STATES, QuarterCar, quarter_car_dde
+from ..model.roads import Road
+from ..signals.indices import INDEX_NAMES
 from .integrate import (
     DEFAULT_STATE_BOUND,
     ForceLaw,
@@ -40,8 +42,6 @@ from .integrate import (
     integrate_dde,
     prepare_grid,
 )
-from .model import QUARTER_CAR_STATES, QuarterCar, quarter_car_dde
-from .roads import Road
 
 __all__ = ["SimulationResult", "BatchResult", "simulate", "simulate_batch", "SIGNAL_UNITS"]
 
@@ -219,12 +219,12 @@ def simulate(
     tau : float
         Damper force delay [s], >= 0.
     road : Road
-        Road input (e.g. :class:`~delaysusp.roads.SpeedBump`).
+        Road input (e.g. :class:`~delaysusp.model.roads.SpeedBump`).
     duration : float
         Simulated time [s], > 0.
     dt : float, optional
         Step [s]; default from the fastest mode and ``tau``
-        (:func:`~delaysusp.integrate.default_step`).
+        (:func:`~delaysusp.simulation.integrate.default_step`).
     history : array_like of 4 floats, optional
         Constant past state ``(z1, z2, z1', z2')`` for ``t <= 0`` [m, m, m/s, m/s]; zero by default.
     output_series : bool
@@ -429,7 +429,7 @@ def simulate_batch(
                 results[i] = _result(car, road, tau, duration, traj, True)
         return hi - lo
 
-    from .progress import progress
+    from .._util.progress import progress
 
     bounds = [(lo, min(lo + chunk, size)) for lo in range(0, size, chunk)]
     nworkers = workers or os.cpu_count() or 1

@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.polynomial import polynomial as npoly
 
-from .model import QuarterCar, quarter_car_dde
+from ..model.quarter_car import QuarterCar, quarter_car_dde
 from .quasipoly import QuasiPolynomial, even_part_in_u, quasi_polynomial_from_dde
 from .realroots import real_roots
 from .routh import RouthTable, routh_table

@@ -3,10 +3,10 @@
 Solves ``x'(t) = A x(t) + B x(t - tau) + E w(t) + b_force F(x(t), x(t - tau))``
 for ``0 <= t <= T`` with a constant past ``x(t) = phi`` for ``t <= 0`` (zero by
 default), and the outputs ``y = C x + C_d x(t - tau) + D w + d_force F``.
-The linear case is a :class:`~delaysusp.model.LinearDDE` (``F = 0``); a
+The linear case is a :class:`~delaysusp.model.quarter_car.LinearDDE` (``F = 0``); a
 :class:`ForceLaw` adds a nonlinear, clipped delayed force through the same
 kernel (the semi-active control laws: skyhook, groundhook, damping bounds
-``[c_min, c_max]`` and passivity, see :mod:`delaysusp._kernel` for the law
+``[c_min, c_max]`` and passivity, see :mod:`delaysusp.simulation._kernel` for the law
 codes and their parameter arrays). With a linear unclipped law and ``B = 0``
 the result equals the ``LinearDDE`` with ``B = b_force g_d^T``.
 
@@ -34,7 +34,7 @@ Method
   non-finite or exceeds ``state_bound`` in magnitude (SI units); nothing
   overflows and no warning is raised.
 
-The compiled kernel (:mod:`delaysusp._kernel`, numba, ``cache=True``,
+The compiled kernel (:mod:`delaysusp.simulation._kernel`, numba, ``cache=True``,
 ``nogil=True``) and :func:`_integrate_reference` (plain numpy, one step at a
 time, delayed values by ``searchsorted``) implement the same scheme
 independently; tests compare them.
@@ -49,7 +49,7 @@ from typing import Literal
 
 import numpy as np
 
-from .model import LinearDDE
+from ..model.dde import LinearDDE
 
 __all__ = [
     "ForceLaw",
@@ -89,7 +89,7 @@ class ForceLaw:
     Parameters
     ----------
     kind : {"clipped_linear", "semiactive", "passive", "onoff"}
-        Law (see :mod:`delaysusp._kernel`; :mod:`delaysusp.control` builds them).
+        Law (see :mod:`delaysusp.simulation._kernel`; :mod:`delaysusp.simulation.laws` builds them).
         ``"passive"`` and ``"onoff"`` never do positive work; ``"semiactive"``
         clips on the delayed relative velocity and can (kept for comparison).
     params : array_like

@@ -2,7 +2,7 @@
 
 ``START`` and ``STOP`` are both included, ``COUNT`` points evenly spaced
 (``numpy.linspace``). ``NAME`` is ``tau`` (the delay [s]) or a
-:class:`~delaysusp.model.QuarterCar` field, by its full name (``-`` or ``_``)
+:class:`~delaysusp.model.quarter_car.QuarterCar` field, by its full name (``-`` or ``_``)
 or by the paper's symbol::
 
     cr:500:3000:251        adjustable damping c_r from 500 to 3000 N*s/m
@@ -17,7 +17,7 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
-from .model import QuarterCar
+from .quarter_car import QuarterCar
 
 __all__ = [
     "Axis",
@@ -49,7 +49,7 @@ PARAMETER_ALIASES = {
     "c2": "base_damping",
     "delay": "tau",
 }
-#: Control-law parameters (:mod:`delaysusp.control`), accepted with ``control=True``.
+#: Control-law parameters (:mod:`delaysusp.simulation.laws`), accepted with ``control=True``.
 CONTROL_PARAMETER_UNITS = {
     "gain": "N*s/m",
     "sky_gain": "N*s/m",

@@ -17,8 +17,8 @@ The count comes from the analytic crossing method of section 3.2 of the paper
 Parameter sets where this is delicate (a root of ``F`` nearly double, a
 root of ``D(s, 0)`` near the imaginary axis, ``Q(i omega)`` near 0, or an
 inconsistent count) are redone with the exact scalar analysis
-:func:`~delaysusp.stability.analyze_delay_stability` and, if that fails,
-with the spectral method :func:`~delaysusp.roots.count_unstable_roots`. A few
+:func:`~delaysusp.analysis.stability.analyze_delay_stability` and, if that fails,
+with the spectral method :func:`~delaysusp.analysis.roots.count_unstable_roots`. A few
 random cells are always re-checked with the spectral method.
 """
 
@@ -30,8 +30,8 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from .grid import Axis
-from .model import QuarterCar, quarter_car_dde
+from ..model.axes import Axis
+from ..model.quarter_car import QuarterCar, quarter_car_dde
 from .quasipoly import QuasiPolynomial
 from .roots import count_unstable_roots
 from .stability import GainInterval, analyze_delay_stability, delay_independent_gain_intervals
@@ -412,7 +412,7 @@ def stability_chart(
     Parameters
     ----------
     x, y : Axis
-        Axes (:func:`~delaysusp.grid.parse_axis`); at most one is ``tau``.
+        Axes (:func:`~delaysusp.model.axes.parse_axis`); at most one is ``tau``.
     car : QuarterCar
         Values of the parameters not on an axis [SI].
     tau : float, optional
@@ -423,7 +423,7 @@ def stability_chart(
         Parameter sets per batch.
     progress : callable, optional
         ``progress(iterable, total=..., desc=...)`` wrapper (e.g.
-        :func:`delaysusp.progress.progress`).
+        :func:`delaysusp._util.progress.progress`).
 
     Returns
     -------

@@ -10,7 +10,7 @@ delay, the ``(c_r, tau)`` stability chart, the exact frequency response, ISO
 paper prints (:data:`PAPER_PRINTED`) beside ours, with the relative
 difference, the reason for a difference and how ours is checked by an
 independent method. The core never imports matplotlib: figures and HTML are
-made by :mod:`delaysusp.plotting.report` and :mod:`delaysusp.report_html`.
+made by :mod:`delaysusp.report.figures` and :mod:`delaysusp.report.html`.
 
 References
 ----------
@@ -31,23 +31,23 @@ from decimal import Decimal
 
 import numpy as np
 
-from . import __version__
-from .chart import StabilityChart, stability_chart
-from .comfort import weighted_rms
-from .grid import Axis
-from .indices import INDEX_NAMES
-from .locus import RootLocus, root_locus
-from .model import PAPER_TABLE2, QuarterCar, quarter_car_dde
-from .response import (
+from .. import __version__
+from ..analysis.chart import StabilityChart, stability_chart
+from ..analysis.locus import RootLocus, root_locus
+from ..analysis.response import (
     FrequencyResponse,
     iso8608_weighted_rms,
     quarter_car_frequency_response,
 )
-from .roads import KMH, PAPER_FIT_BUMP, PAPER_FIT_DURATION, ISO8608Road, SpeedBump
-from .roots import CharacteristicRoots, characteristic_roots, count_unstable_roots
-from .simulate import SimulationResult, simulate
-from .stability import StabilityAnalysis, quarter_car_stability
-from .timefreq import BandPower, Spectrogram, band_power, spectrogram
+from ..analysis.roots import CharacteristicRoots, characteristic_roots, count_unstable_roots
+from ..analysis.stability import StabilityAnalysis, quarter_car_stability
+from ..model.axes import Axis
+from ..model.quarter_car import PAPER_TABLE2, QuarterCar, quarter_car_dde
+from ..model.roads import KMH, PAPER_FIT_BUMP, PAPER_FIT_DURATION, ISO8608Road, SpeedBump
+from ..signals.comfort import weighted_rms
+from ..signals.indices import INDEX_NAMES
+from ..signals.timefreq import BandPower, Spectrogram, band_power, spectrogram
+from ..simulation.simulate import SimulationResult, simulate
 
 __all__ = [
     "PAPER_PRINTED",
@@ -238,7 +238,7 @@ class SegmentCheck:
         Midpoint where both counts are taken [s].
     analytic, spectral : int
         Roots with ``Re s > 0`` from the crossing analysis and from Chebyshev
-        collocation of the DDE (:func:`~delaysusp.roots.count_unstable_roots`).
+        collocation of the DDE (:func:`~delaysusp.analysis.roots.count_unstable_roots`).
     """
 
     lo: float
@@ -355,7 +355,7 @@ class PaperStudy:
     car : QuarterCar
         Table 2 car (its ``adjustable_damping`` is replaced per case).
     road : SpeedBump
-        Bump of the simulations (fitted, :data:`~delaysusp.roads.PAPER_FIT_BUMP`).
+        Bump of the simulations (fitted, :data:`~delaysusp.model.roads.PAPER_FIT_BUMP`).
     duration : float
         Simulated time and RMS window [s].
     stability : dict of float to StabilityAnalysis
@@ -534,7 +534,7 @@ def _crossing_checks(car: QuarterCar, a: StabilityAnalysis) -> list[CrossingChec
 def _random_road_aw(car: QuarterCar, tau: float, stable: bool) -> float | None:
     """W_k weighted RMS [m/s^2] on a stationary ISO 8608 road (``None`` where unstable).
 
-    :func:`~delaysusp.response.iso8608_weighted_rms` integrates the exact response
+    :func:`~delaysusp.analysis.response.iso8608_weighted_rms` integrates the exact response
     on a dense grid that resolves the sharp wheel-mode peak next to tau*.
     """
     if not stable:

@@ -19,7 +19,7 @@ from dataclasses import fields
 from pathlib import Path
 from typing import Any
 
-from .model import QuarterCar
+from ..model.quarter_car import QuarterCar
 
 __all__ = ["ConfigError", "load_config", "MODEL_KEYS", "MODEL_ALIASES"]
 

@@ -1,6 +1,6 @@
 """Render and write the reproduction report: one offline HTML page, markdown, PNG, CSV, JSON.
 
-:func:`report_blocks` turns a :class:`~delaysusp.report.PaperStudy` into a
+:func:`report_blocks` turns a :class:`~delaysusp.studies.paper.PaperStudy` into a
 list of blocks (headings, text, tables, figures) that :func:`render_html` and
 :func:`render_markdown` both render, so the two say the same.
 :func:`write_report` builds the whole directory beside its destination and
@@ -24,8 +24,8 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .indices import INDEX_NAMES
-from .report import (
+from ..signals.indices import INDEX_NAMES
+from ..studies.paper import (
     BAND_EDGES,
     COMFORT_ROAD_CLASS,
     COMFORT_SPEED_KMH,
@@ -253,7 +253,7 @@ def report_blocks(study: PaperStudy, figures) -> list[Block]:
     ----------
     study : PaperStudy
     figures : sequence of ReportFigure
-        As returned by :func:`delaysusp.plotting.report.save_report_figures`.
+        As returned by :func:`delaysusp.report.figures.save_report_figures`.
     """
     rows = compare_with_paper(study)
     tables = report_tables(study, rows)
@@ -709,7 +709,7 @@ def write_report(
     NotAReportError
         ``out_dir`` exists and is something else (never deleted).
     """
-    from .plotting.report import save_report_figures
+    from .figures import save_report_figures
 
     out = Path(out_dir).absolute()
     if not is_replaceable(out):

@@ -1,12 +1,12 @@
 """Grid sweeps of simulations over any two parameters, locally or on a Dask cluster, with resume.
 
-A :class:`SweepSpec` is two :class:`~delaysusp.grid.Axis` (``tau``, a
-:class:`~delaysusp.model.QuarterCar` field, or a control-law parameter of
-:mod:`delaysusp.control`: ``gain``, ``csky``, ``cgnd``, ``alpha``, ``cmin``,
+A :class:`SweepSpec` is two :class:`~delaysusp.model.axes.Axis` (``tau``, a
+:class:`~delaysusp.model.quarter_car.QuarterCar` field, or a control-law parameter of
+:mod:`delaysusp.simulation.laws`: ``gain``, ``csky``, ``cgnd``, ``alpha``, ``cmin``,
 ``cmax``; ``cr`` is the constant law's gain), a car, a control law, a road
 and a duration. Every grid point is one simulation
 (:func:`evaluate_case`, the same computation as
-:func:`~delaysusp.control.simulate_law` with its default step), reduced to
+:func:`~delaysusp.simulation.laws.simulate_law` with its default step), reduced to
 the indices of :data:`INDEX_COLUMNS`.
 
 Executors
@@ -45,19 +45,19 @@ from typing import Literal
 
 import numpy as np
 
-from .comfort import weighted_rms_fast
-from .control import ConstantDamping, ControlLaw, force_vector
-from .fileio import atomic_write_text
-from .grid import CONTROL_PARAMETER_UNITS, Axis
-from .integrate import (
+from .._util.fileio import atomic_write_text
+from ..model.axes import CONTROL_PARAMETER_UNITS, Axis
+from ..model.quarter_car import QuarterCar, quarter_car_dde
+from ..model.roads import Road
+from ..signals.comfort import weighted_rms_fast
+from ..simulation.integrate import (
     DEFAULT_STATE_BOUND,
     MAX_STATE_BOUND,
     default_step,
     integrate_dde,
     prepare_grid,
 )
-from .model import QuarterCar, quarter_car_dde
-from .roads import Road
+from ..simulation.laws import ConstantDamping, ControlLaw, force_vector
 
 __all__ = [
     "INDEX_COLUMNS",
@@ -135,7 +135,7 @@ def evaluate_case(
     duration : float
         [s].
     dt : float, optional
-        Step [s] (default :func:`~delaysusp.control.law_step`, as ``simulate_law``).
+        Step [s] (default :func:`~delaysusp.simulation.laws.law_step`, as ``simulate_law``).
     state_bound : float
         Divergence threshold [m, m/s].
     grids : dict, optional
@@ -214,7 +214,7 @@ class SweepSpec:
     Parameters
     ----------
     x, y : Axis
-        The axes (:func:`~delaysusp.grid.parse_axis` with ``control=True``);
+        The axes (:func:`~delaysusp.model.axes.parse_axis` with ``control=True``);
         point ``k = i * len(y) + j`` has ``x.values[i]``, ``y.values[j]``.
     car : QuarterCar
         Values of the car parameters not on an axis [SI].
@@ -226,7 +226,7 @@ class SweepSpec:
     tau : float
         Delay [s] when neither axis is ``tau``.
     dt : float, optional
-        Fixed step [s]; default per point (:func:`~delaysusp.control.law_step`).
+        Fixed step [s]; default per point (:func:`~delaysusp.simulation.laws.law_step`).
     state_bound : float
         Divergence threshold [m, m/s].
     """

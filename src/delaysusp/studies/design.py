@@ -1,6 +1,6 @@
 """Delay-aware design: the gains that ride best for a given actuator delay, within limits.
 
-For a control law of :mod:`delaysusp.control`, a delay ``tau`` [s], a road
+For a control law of :mod:`delaysusp.simulation.laws`, a delay ``tau`` [s], a road
 and a duration, :func:`design` minimises the ISO 2631-1 W_k weighted RMS
 body acceleration ``a_w`` [m/s^2] over the law's gain (and ``alpha`` for
 the hybrid law), subject to
@@ -8,7 +8,7 @@ the hybrid law), subject to
 * suspension travel ``|z2 - z1|`` at most ``max_travel`` [m],
 * dynamic tire load over static load at most ``max_tire_load_ratio`` [-],
 * no divergence, and for ideal (linear) laws exact asymptotic stability at
-  ``tau`` (:func:`~delaysusp.control.law_stability`); semi-active laws are
+  ``tau`` (:func:`~delaysusp.simulation.laws.law_stability`); semi-active laws are
   passive and cannot diverge.
 
 Both limits use the RMS (default, the paper's Tables 3-4 indices) or the peak. When a limit is
@@ -35,9 +35,15 @@ from typing import Literal
 
 import numpy as np
 
-from .control import ConstantDamping, ControlLaw, HybridSkyGround, OnOffSkyhook, law_stability
-from .model import QuarterCar
-from .roads import Road
+from ..model.quarter_car import QuarterCar
+from ..model.roads import Road
+from ..simulation.laws import (
+    ConstantDamping,
+    ControlLaw,
+    HybridSkyGround,
+    OnOffSkyhook,
+    law_stability,
+)
 from .sweep import evaluate_case
 
 __all__ = [
@@ -110,7 +116,7 @@ class Evaluation:
     linear_stable : bool or None
         Exact stability at ``tau`` of the ideal law (None for switching laws).
     indices : dict
-        Every index of :data:`delaysusp.sweep.INDEX_COLUMNS`.
+        Every index of :data:`delaysusp.studies.sweep.INDEX_COLUMNS`.
     """
 
     law: ControlLaw

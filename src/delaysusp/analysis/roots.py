@@ -45,7 +45,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.linalg
 
-from .model import LinearDDE
+from ..model.dde import LinearDDE
 from .quasipoly import QuasiPolynomial
 
 __all__ = [

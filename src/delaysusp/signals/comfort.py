@@ -123,7 +123,7 @@ def weighted_rms_fast(acceleration, dt: float) -> float:
         raise ValueError(f"dt must be > 0 [s], got {dt!r}")
     if not np.all(np.isfinite(a)):
         raise ValueError("acceleration record contains non-finite values")
-    from ._kernel import ss_filter
+    from ..simulation._kernel import ss_filter
 
     y = ss_filter(*wk_discrete(float(dt)), np.ascontiguousarray(a))
     return float(np.sqrt(np.mean(y**2)))

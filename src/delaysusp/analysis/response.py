@@ -1,7 +1,7 @@
 """Exact frequency response of a linear system with a delayed term.
 
 ``H(i w) = (C + C_d e^{-i w tau}) (i w I - A - B e^{-i w tau})^{-1} E + D``, no
-Padé approximation. For the quarter car (:func:`delaysusp.model.quarter_car_dde`)
+Padé approximation. For the quarter car (:func:`delaysusp.model.quarter_car.quarter_car_dde`)
 the outputs are body acceleration [(m/s^2)/m], suspension travel [m/m] and
 dynamic tire load [N/m] per metre of road displacement.
 
@@ -16,7 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .model import LinearDDE, QuarterCar, quarter_car_dde
+from ..model.dde import LinearDDE
+from ..model.quarter_car import QuarterCar, quarter_car_dde
 from .quasipoly import quasi_polynomial_from_dde
 from .stability import analyze_delay_stability
 
@@ -135,7 +136,7 @@ def iso8608_weighted_rms(car: QuarterCar, tau: float, road, *, points: int = 20_
     points : int
         Frequency nodes.
     """
-    from .comfort import weighted_rms_from_psd
+    from ..signals.comfort import weighted_rms_from_psd
 
     f = np.geomspace(0.05, 200.0, int(points))
     fr = quarter_car_frequency_response(car, tau, f)

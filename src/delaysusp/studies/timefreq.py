@@ -4,8 +4,8 @@ For each delay the quarter car is simulated over the road; each requested
 signal is decimated (anti-alias FIR, :func:`scipy.signal.resample_poly`) to
 an analysis rate that keeps the suspension's content (default 200 Hz:
 Nyquist 100 Hz, far above the ~15 Hz wheel-hop crossing), then turned into a
-spectrogram and band powers (:mod:`delaysusp.timefreq`). The body
-acceleration is also W_k weighted (ISO 2631-1, :mod:`delaysusp.comfort`).
+spectrogram and band powers (:mod:`delaysusp.signals.timefreq`). The body
+acceleration is also W_k weighted (ISO 2631-1, :mod:`delaysusp.signals.comfort`).
 """
 
 from __future__ import annotations
@@ -18,14 +18,12 @@ from fractions import Fraction
 import numpy as np
 from scipy.signal import resample_poly
 
-from .comfort import weighted_rms
-from .integrate import default_step
-from .model import QuarterCar, quarter_car_dde
-from .progress import progress
-from .roads import Road
-from .simulate import simulate
-from .stability import quarter_car_stability
-from .timefreq import (
+from .._util.progress import progress
+from ..analysis.stability import quarter_car_stability
+from ..model.quarter_car import QuarterCar, quarter_car_dde
+from ..model.roads import Road
+from ..signals.comfort import weighted_rms
+from ..signals.timefreq import (
     BandPower,
     Spectrogram,
     band_power,
@@ -33,6 +31,8 @@ from .timefreq import (
     spectrogram,
     wavelet_scalogram,
 )
+from ..simulation.integrate import default_step
+from ..simulation.simulate import simulate
 
 __all__ = [
     "SIGNALS",
@@ -157,7 +157,7 @@ def time_frequency_study(
     sample_rate : float
         Analysis rate [Hz] after decimation.
     segment_length, hop, window
-        STFT options (see :func:`delaysusp.timefreq.spectrogram`).
+        STFT options (see :func:`delaysusp.signals.timefreq.spectrogram`).
     """
     unknown = [s for s in signals if s not in SIGNALS]
     if unknown:

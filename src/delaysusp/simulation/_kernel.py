@@ -1,7 +1,7 @@
 """Compiled (numba) hot loop of the fixed-step RK4 delay integrator.
 
 No Python objects inside: every input is a float/int array or scalar. The
-algorithm is described in :mod:`delaysusp.integrate`; the plain-numpy
+algorithm is described in :mod:`delaysusp.simulation.integrate`; the plain-numpy
 reference path there implements the same steps independently, and the tests
 compare the two.
 
@@ -12,7 +12,7 @@ Right-hand side and force laws
 ``y = C x + C_d x_d + D w + d_force * F``. Law codes (``params`` layout):
 
 ``LAW_NONE = 0``
-    ``F = 0`` (the :class:`~delaysusp.model.LinearDDE` case).
+    ``F = 0`` (the :class:`~delaysusp.model.quarter_car.LinearDDE` case).
 ``LAW_CLIPPED_LINEAR = 1``
     ``F = clip(g_d . x_d + g . x, f_min, f_max)``;
     ``params = [f_min, f_max, g_d (n), g (n)]``. With infinite bounds and
@@ -23,7 +23,7 @@ Right-hand side and force laws
     ``v = r . x_d``; if ``F* v <= 0`` it gives ``c_min v``, else
     ``F = clip(F*, c_min v, c_max v)``. With a delay this is NOT passive: the
     current relative velocity may have changed sign, so the damper can do
-    positive work. The control laws of :mod:`delaysusp.control` use
+    positive work. The control laws of :mod:`delaysusp.simulation.laws` use
     ``LAW_PASSIVE``/``LAW_ONOFF`` instead;
     ``params = [c_min, c_max, g_d (n), r (n)]`` (skyhook: ``g_d`` picks
     ``c_sky z2'``; groundhook: ``-c_gnd z1'``).
@@ -205,7 +205,7 @@ def integrate_kernel(
     sumsq,
     peak,
 ):
-    """RK4 over the node grid ``t``; see :func:`delaysusp.integrate.integrate_dde`.
+    """RK4 over the node grid ``t``; see :func:`delaysusp.simulation.integrate.integrate_dde`.
 
     Matrices are sparse triplets ``(rows, cols, values)``. Fills ``X`` (N+1, n)
     with the state at the nodes, ``Fs``/``Fe`` (N, n) with ``x'`` at the start
@@ -341,7 +341,7 @@ def integrate_kernel(
 def ss_filter(ad, bd, cd, dd, u):
     """Discrete single-input single-output state space ``x+ = Ad x + Bd u``, ``y = Cd x + Dd u``.
 
-    From rest; used for the W_k comfort filter (:func:`delaysusp.comfort.weighted_rms_fast`).
+    From rest; used for the W_k comfort filter (:func:`delaysusp.signals.comfort.weighted_rms_fast`).
     """
     n = ad.shape[0]
     x = np.zeros(n)

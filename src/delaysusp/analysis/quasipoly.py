@@ -11,7 +11,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.polynomial import polynomial as npoly
 
-from .model import LinearDDE, QuarterCar
+from ..model.dde import LinearDDE
+from ..model.quarter_car import QuarterCar
 
 __all__ = [
     "QuasiPolynomial",

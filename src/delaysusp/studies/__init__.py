@@ -1,0 +1,1 @@
+"""Studies built from analysis and simulation: time-frequency, sweeps, design, the paper."""
