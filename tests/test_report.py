@@ -367,10 +367,10 @@ def test_random_road_aw_resolves_the_peak_near_the_critical_delay(reproduced):  
     ours = float(row["random_road_aw_m_s2"])
     # independent: a far denser grid, extra-dense around the wheel-mode peak
     car = PAPER_TABLE2.with_adjustable_damping(1300.0)
-    road = ISO8608Road(road_class="C", speed=50 * KMH)
+    road = ISO8608Road(road_class="C", speed_m_s=50 * KMH)
     f = np.unique(np.concatenate([np.geomspace(0.05, 200.0, 40_000), np.linspace(13, 17, 40_000)]))
     h = quarter_car_frequency_response(car, 0.025, f).responses["body_acceleration"]
-    ref = weighted_rms_from_psd(f, h, road.psd(f / road.speed) / road.speed)
+    ref = weighted_rms_from_psd(f, h, road.psd(f / road.speed_m_s) / road.speed_m_s)
     assert ours == pytest.approx(ref, rel=2e-4)
     assert ours == pytest.approx(3.1075, abs=5e-4)  # the 800-point grid gave 3.1163
 

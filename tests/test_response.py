@@ -93,7 +93,7 @@ def test_iso8608_comfort_against_an_independent_integration():
     road = ISO8608Road("C", 50 * KMH, 0)
     f = np.linspace(0.05, 200.0, 400_001)
     body, _, _ = laplace_eq1(car, tau, f)
-    v = road.speed
+    v = road.speed_m_s
     psd = ISO8608_GD_N0["C"] * (f / v / 0.1) ** -2.0 / v  # ISO 8608, waviness 2
     expected = np.sqrt(np.trapezoid(np.abs(wk_weighting(f) * body) ** 2 * psd, f))
     assert iso8608_weighted_rms(car, tau, road) == pytest.approx(expected, rel=2e-4)

@@ -17,17 +17,17 @@ from delaysusp.model.roads import (
 )
 
 ROADS = [
-    SpeedBump(height=0.08, length=0.4, speed=10 * KMH, start=0.3),
+    SpeedBump(height=0.08, length=0.4, speed_m_s=10 * KMH, start=0.3),
     StepRoad(height=0.02, start=0.4),
     SineRoad(amplitude=0.01, frequency=2.0, start=0.1),
     SweptSineRoad(amplitude=0.01, f_start=1.0, f_end=5.0, sweep_time=2.0, start=0.2),
-    ISO8608Road("C", speed=15.0, seed=3),
-    ProfileRoad(np.linspace(0, 5, 21), 0.01 * np.sin(np.linspace(0, 5, 21)), speed=5.0),
+    ISO8608Road("C", speed_m_s=15.0, seed=3),
+    ProfileRoad(np.linspace(0, 5, 21), 0.01 * np.sin(np.linspace(0, 5, 21)), speed_m_s=5.0),
 ]
 
 
 def test_bump_eq39_shape():
-    bump = SpeedBump(height=0.06, length=0.5, speed=10 * KMH, start=1.0)
+    bump = SpeedBump(height=0.06, length=0.5, speed_m_s=10 * KMH, start=1.0)
     assert bump.frequency == pytest.approx(10 / 3.6 / 0.5)  # f = v / L, eq. (39)
     tl = bump.crossing_time
     t = np.array([0.0, 1.0, 1.0 + tl / 2, 1.0 + tl, 1.0 + 1.5 * tl])
@@ -59,7 +59,7 @@ def test_scalar_and_array_inputs(road):
 
 
 def test_iso8608_variance_matches_psd_integral():
-    road = ISO8608Road("D", speed=20.0, seed=1, harmonics=400, ramp_time=0.0)
+    road = ISO8608Road("D", speed_m_s=20.0, seed=1, harmonics=400, ramp_time=0.0)
     g0, n0 = ISO8608_GD_N0["D"], 0.1
     # int G_d(n0) (n/n0)^-2 dn over [n_min, n_max]
     expected = g0 * n0**2 * (1 / road.n_min - 1 / road.n_max)
@@ -70,11 +70,11 @@ def test_iso8608_variance_matches_psd_integral():
 
 def test_iso8608_classes_and_seeds():
     t = np.linspace(0, 5, 501)
-    a = ISO8608Road("A", speed=10.0, seed=7).displacement(t)
-    b = ISO8608Road("B", speed=10.0, seed=7).displacement(t)
+    a = ISO8608Road("A", speed_m_s=10.0, seed=7).displacement(t)
+    b = ISO8608Road("B", speed_m_s=10.0, seed=7).displacement(t)
     np.testing.assert_allclose(b, 2 * a, rtol=1e-12, atol=1e-15)  # G_d x4 per class
-    again = ISO8608Road("A", speed=10.0, seed=7).displacement(t)
-    other = ISO8608Road("A", speed=10.0, seed=8).displacement(t)
+    again = ISO8608Road("A", speed_m_s=10.0, seed=7).displacement(t)
+    other = ISO8608Road("A", speed_m_s=10.0, seed=8).displacement(t)
     assert np.array_equal(a, again)
     assert not np.allclose(a, other)
     assert a[0] == 0.0  # fade-in from a level road
@@ -92,7 +92,7 @@ def test_profile_from_csv(tmp_path):
     h = 0.02 * np.cos(d)
     rows = "".join(f"{a},{b}\n" for a, b in zip(d, h, strict=True))
     path.write_text("distance_m,height_m\n" + rows)
-    road = ProfileRoad.from_csv(path, speed=5.0, start=1.0)
+    road = ProfileRoad.from_csv(path, speed_m_s=5.0, start=1.0)
     assert road.duration == pytest.approx(2.0)
     # sample points are reproduced (shifted to start at 0)
     np.testing.assert_allclose(road.displacement(1.0 + (d - 10) / 5.0), h - h[0], atol=1e-12)
@@ -101,9 +101,9 @@ def test_profile_from_csv(tmp_path):
     bad = tmp_path / "bad.csv"
     bad.write_text("0,0\n1,x\n")
     with pytest.raises(ValueError, match="bad.csv:2"):
-        ProfileRoad.from_csv(bad, speed=1.0)
+        ProfileRoad.from_csv(bad, speed_m_s=1.0)
     with pytest.raises(ValueError, match="cannot read"):
-        ProfileRoad.from_csv(tmp_path / "missing.csv", speed=1.0)
+        ProfileRoad.from_csv(tmp_path / "missing.csv", speed_m_s=1.0)
 
 
 @pytest.mark.parametrize(
@@ -111,11 +111,11 @@ def test_profile_from_csv(tmp_path):
     [
         lambda: SpeedBump(height=-0.1),
         lambda: SpeedBump(length=0),
-        lambda: SpeedBump(speed=math.nan),
+        lambda: SpeedBump(speed_m_s=math.nan),
         lambda: ISO8608Road("Z"),
-        lambda: ISO8608Road("A", speed=-1),
+        lambda: ISO8608Road("A", speed_m_s=-1),
         lambda: SineRoad(frequency=0),
-        lambda: ProfileRoad([0, 0], [1, 2], speed=1.0),
+        lambda: ProfileRoad([0, 0], [1, 2], speed_m_s=1.0),
     ],
 )
 def test_invalid_parameters(make):

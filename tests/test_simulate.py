@@ -6,9 +6,10 @@ import numpy as np
 import pytest
 
 from delaysusp.analysis.quasipoly import quasi_polynomial_from_dde
+from delaysusp.model.outputs import OUTPUT_NAMES
 from delaysusp.model.quarter_car import PAPER_TABLE2, quarter_car_dde
 from delaysusp.model.roads import PAPER_FIT_BUMP, PAPER_FIT_DURATION, ISO8608Road, SpeedBump
-from delaysusp.signals.indices import INDEX_NAMES, envelope_growth_rate
+from delaysusp.signals.indices import envelope_growth_rate
 from delaysusp.simulation._mos import method_of_steps
 from delaysusp.simulation.simulate import simulate, simulate_batch
 
@@ -27,7 +28,7 @@ def test_default_step_matches_method_of_steps(cr, tau, T):
     road = SpeedBump()
     r = simulate(PAPER_TABLE2.with_adjustable_damping(cr), tau, road, T)
     ref = _reference(cr, tau, T, road)
-    got = np.array([r.rms[k] for k in INDEX_NAMES])
+    got = np.array([r.rms[k] for k in OUTPUT_NAMES])
     np.testing.assert_allclose(got, ref.rms, rtol=1e-4)
     # and the series, pointwise, relative to their range
     xr = ref.state(r.t[::50]).T
@@ -68,7 +69,7 @@ def test_paper_tables_3_and_4_with_fitted_bump():
     cars = [PAPER_TABLE2.with_adjustable_damping(cr) for cr, _ in paper]
     taus = [tau for _, tau in paper]
     b = simulate_batch(cars, taus, PAPER_FIT_BUMP, PAPER_FIT_DURATION)
-    got = np.stack([b.rms[k] for k in INDEX_NAMES], 1)
+    got = np.stack([b.rms[k] for k in OUTPUT_NAMES], 1)
     want = np.array(list(paper.values()))
     # travel is printed with 0.1 mm resolution in the paper: allow half a digit
     np.testing.assert_allclose(got[:, [0, 2]], want[:, [0, 2]], rtol=0.025)
@@ -85,7 +86,7 @@ def test_batch_equals_single_runs_and_threads_agree():
     for i, (car, tau) in enumerate(zip(cars, taus, strict=True)):
         r = simulate(car, tau, road, 2.0, dt=b.dt[i], output_series=False)
         assert r.t.size == 0 and r.signals == {}
-        for k in INDEX_NAMES:
+        for k in OUTPUT_NAMES:
             assert b.rms[k][i] == pytest.approx(r.rms[k], rel=1e-12)
             assert b1.rms[k][i] == b.rms[k][i]
     # one car, many delays; series on request
@@ -110,7 +111,7 @@ def test_divergence_reported_and_json_clean():
 
 def test_history_and_zero_delay_and_random_road():
     car = PAPER_TABLE2
-    r = simulate(car, 0.0, ISO8608Road("B", speed=20.0, seed=2), 2.0)
+    r = simulate(car, 0.0, ISO8608Road("B", speed_m_s=20.0, seed=2), 2.0)
     assert not r.diverged and r.rms["body_acceleration"] > 0
     free = simulate(car, 0.1, SpeedBump(height=0.0), 2.0, history=[0.0, 0.01, 0.0, 0.0])
     assert free.signals["z2"][0] == 0.01 and free.rms["suspension_travel"] > 0

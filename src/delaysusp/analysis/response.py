@@ -140,5 +140,5 @@ def iso8608_weighted_rms(car: QuarterCar, tau: float, road, *, points: int = 20_
 
     f = np.geomspace(0.05, 200.0, int(points))
     fr = quarter_car_frequency_response(car, tau, f)
-    psd = road.psd(f / road.speed) / road.speed
+    psd = road.psd(f / road.speed_m_s) / road.speed_m_s
     return weighted_rms_from_psd(f, fr.responses["body_acceleration"], psd)

@@ -9,6 +9,7 @@ import sys
 from collections.abc import Callable
 from typing import Any
 
+from .._util.jsonclean import clean_json
 from ..model.quarter_car import PAPER_TABLE2, QuarterCar
 from .config import MODEL_KEYS, ConfigError, load_config
 
@@ -185,20 +186,7 @@ def model_from_args(args: argparse.Namespace) -> QuarterCar:
         raise CliError(str(exc)) from None
 
 
-def _clean(obj: Any) -> Any:
-    """JSON-safe copy: non-finite floats become null (never NaN in output)."""
-    if isinstance(obj, float):
-        return obj if math.isfinite(obj) else None
-    if isinstance(obj, dict):
-        return {k: _clean(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_clean(v) for v in obj]
-    if hasattr(obj, "item") and callable(obj.item):  # numpy scalar
-        return _clean(obj.item())
-    return obj
-
-
 def print_json(obj: Any) -> None:
     """Print exactly one JSON object to stdout."""
-    json.dump(_clean(obj), sys.stdout, indent=2, allow_nan=False)
+    json.dump(clean_json(obj), sys.stdout, indent=2, allow_nan=False)
     sys.stdout.write("\n")

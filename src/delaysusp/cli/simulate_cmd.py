@@ -12,6 +12,7 @@ import io
 import math
 
 from .._util.fileio import atomic_write_text
+from ..model.outputs import SIGNALS
 from ..model.roads import (
     KMH,
     ISO8608Road,
@@ -23,7 +24,7 @@ from ..model.roads import (
     SweptSineRoad,
 )
 from ..simulation.integrate import DEFAULT_STATE_BOUND
-from ..simulation.simulate import SIGNAL_UNITS, SimulationResult, simulate
+from ..simulation.simulate import SimulationResult, simulate
 from .common import (
     CliError,
     add_model_options,
@@ -233,18 +234,6 @@ def configure(parser: argparse.ArgumentParser) -> None:
     add_output_options(parser, progress=True)
 
 
-_CSV_SIGNALS = (
-    "body_acceleration",
-    "suspension_travel",
-    "tire_load",
-    "road_displacement",
-    "z1",
-    "z2",
-    "z1_dot",
-    "z2_dot",
-)
-
-
 def write_series_csv(path, results: list[SimulationResult]) -> None:
     """Atomically write ``t_s`` and every signal with its unit; one column set per delay.
 
@@ -255,16 +244,16 @@ def write_series_csv(path, results: list[SimulationResult]) -> None:
     suffix = len(results) > 1
     header = ["t_s"]
     for r in results:
-        for name in _CSV_SIGNALS:
-            col = f"{name}_{SIGNAL_UNITS[name]}"
+        for signal in SIGNALS:
+            col = signal.csv_header
             header.append(f"{col}_tau{r.tau:g}s" if suffix else col)
     buf = io.StringIO()
     buf.write(",".join(header) + "\n")
     for k, tk in enumerate(longest.t):
         row = [repr(float(tk))]
         for r in results:
-            for name in _CSV_SIGNALS:
-                row.append(repr(float(r.signals[name][k])) if k < r.t.size else "")
+            for signal in SIGNALS:
+                row.append(repr(float(r.signals[signal.name][k])) if k < r.t.size else "")
         buf.write(",".join(row) + "\n")
     atomic_write_text(path, buf.getvalue())
 

@@ -25,19 +25,14 @@ from dataclasses import asdict, dataclass, fields, replace
 import numpy as np
 
 from .dde import LinearDDE
+from .outputs import OUTPUT_NAMES, STATE_NAMES
 
 __all__ = [
     "QuarterCar",
     "PAPER_TABLE2",
     "quarter_car_dde",
-    "QUARTER_CAR_STATES",
-    "QUARTER_CAR_OUTPUTS",
 ]
 
-#: State order of :func:`quarter_car_dde`: wheel and body displacement [m], then velocities [m/s].
-QUARTER_CAR_STATES = ("z1", "z2", "z1_dot", "z2_dot")
-#: Output order of :func:`quarter_car_dde`.
-QUARTER_CAR_OUTPUTS = ("body_acceleration", "suspension_travel", "tire_load")
 
 _POSITIVE = ("sprung_mass", "unsprung_mass", "suspension_stiffness", "tire_stiffness")
 _NONNEGATIVE = ("base_damping", "adjustable_damping")
@@ -157,8 +152,8 @@ def quarter_car_dde(car: QuarterCar) -> LinearDDE:
         C=C,
         C_delayed=C_delayed,
         D=D,
-        state_names=QUARTER_CAR_STATES,
+        state_names=STATE_NAMES,
         input_names=("road_displacement",),
-        output_names=QUARTER_CAR_OUTPUTS,
+        output_names=OUTPUT_NAMES,
         description="quarter car with delayed adjustable damper, eq. (1) of Wang et al. 2023",
     )

@@ -137,27 +137,27 @@ class SpeedBump(Road):
         Bump height ``h`` [m], >= 0. Default 0.05.
     length : float
         Bump length ``L`` along the road [m], > 0. Default 0.3.
-    speed : float
-        Vehicle speed ``v`` [m/s], > 0. Default 10 km/h.
+    speed_m_s : float
+        Vehicle speed ``v`` [m/s], > 0. Default 10 km/h (``10 * KMH``).
     start : float
         Time ``t0`` when the tire reaches the bump [s], >= 0. Default 0.25.
     """
 
     height: float = 0.05
     length: float = 0.3
-    speed: float = 10.0 * KMH
+    speed_m_s: float = 10.0 * KMH
     start: float = 0.25
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "height", _check("height", self.height, nonneg=True))
         object.__setattr__(self, "length", _check("length", self.length, positive=True))
-        object.__setattr__(self, "speed", _check("speed", self.speed, positive=True))
+        object.__setattr__(self, "speed_m_s", _check("speed_m_s", self.speed_m_s, positive=True))
         object.__setattr__(self, "start", _check("start", self.start, nonneg=True))
 
     @property
     def frequency(self) -> float:
         """Excitation frequency ``f = v / L`` [Hz] (eq. 39)."""
-        return self.speed / self.length
+        return self.speed_m_s / self.length
 
     @property
     def max_frequency(self) -> float:  # type: ignore[override]
@@ -166,7 +166,7 @@ class SpeedBump(Road):
     @property
     def crossing_time(self) -> float:
         """Time the tire spends on the bump ``L / v`` [s]."""
-        return self.length / self.speed
+        return self.length / self.speed_m_s
 
     def _phase(self, t):
         t = np.asarray(t, dtype=float)
@@ -192,13 +192,13 @@ class SpeedBump(Road):
             "kind": "bump",
             "height_m": self.height,
             "length_m": self.length,
-            "speed_m_s": self.speed,
+            "speed_m_s": self.speed_m_s,
             "start_s": self.start,
         }
 
 
 #: Bump that best reproduces Tables 3-4 of [1]_ with a 10 s RMS window (fitted, see SpeedBump).
-PAPER_FIT_BUMP = SpeedBump(height=0.0457, length=0.3, speed=10.0 * KMH, start=0.25)
+PAPER_FIT_BUMP = SpeedBump(height=0.0457, length=0.3, speed_m_s=10.0 * KMH, start=0.25)
 #: RMS window [s] used with :data:`PAPER_FIT_BUMP`.
 PAPER_FIT_DURATION = 10.0
 
@@ -372,7 +372,7 @@ class ISO8608Road(Road):
     ----------
     road_class : {"A", ..., "H"}
         ISO 8608 class.
-    speed : float
+    speed_m_s : float
         Vehicle speed [m/s], > 0.
     seed : int
         Seed for the phases (same seed -> same road).
@@ -385,7 +385,7 @@ class ISO8608Road(Road):
     """
 
     road_class: RoadClass = "C"
-    speed: float = 20.0
+    speed_m_s: float = 20.0
     seed: int = 0
     n_min: float = 0.011
     n_max: float = 2.83
@@ -400,7 +400,7 @@ class ISO8608Road(Road):
         if cls not in ISO8608_GD_N0:
             raise ValueError(f"road_class must be one of A-H, got {self.road_class!r}")
         object.__setattr__(self, "road_class", cls)
-        object.__setattr__(self, "speed", _check("speed", self.speed, positive=True))
+        object.__setattr__(self, "speed_m_s", _check("speed_m_s", self.speed_m_s, positive=True))
         object.__setattr__(self, "n_min", _check("n_min", self.n_min, positive=True))
         object.__setattr__(self, "n_max", _check("n_max", self.n_max, positive=True))
         object.__setattr__(self, "ramp_time", _check("ramp_time", self.ramp_time, nonneg=True))
@@ -425,7 +425,7 @@ class ISO8608Road(Road):
 
     @property
     def max_frequency(self) -> float:  # type: ignore[override]
-        return self.n_max * self.speed
+        return self.n_max * self.speed_m_s
 
     def psd(self, n):
         """One-sided displacement PSD ``G_d(n)`` [m^3] at spatial frequency ``n`` [cycles/m]."""
@@ -451,13 +451,13 @@ class ISO8608Road(Road):
     def displacement(self, t):
         t = np.asarray(t, dtype=float)
         r, _ = self._ramp(t)
-        return r * self.profile(self.speed * np.maximum(t, 0.0))
+        return r * self.profile(self.speed_m_s * np.maximum(t, 0.0))
 
     def velocity(self, t):
         t = np.asarray(t, dtype=float)
         r, dr = self._ramp(t)
-        x = self.speed * np.maximum(t, 0.0)
-        return dr * self.profile(x) + r * self.speed * self._profile_rate(x)
+        x = self.speed_m_s * np.maximum(t, 0.0)
+        return dr * self.profile(x) + r * self.speed_m_s * self._profile_rate(x)
 
     def breakpoints(self, duration: float) -> np.ndarray:
         return _inside([self.ramp_time], duration)
@@ -466,7 +466,7 @@ class ISO8608Road(Road):
         return {
             "kind": "iso8608",
             "road_class": self.road_class,
-            "speed_m_s": self.speed,
+            "speed_m_s": self.speed_m_s,
             "seed": int(self.seed),
             "n_min_cycles_m": self.n_min,
             "n_max_cycles_m": self.n_max,
@@ -490,7 +490,7 @@ class ProfileRoad(Road):
         Sample positions [m], strictly increasing.
     height : array_like
         Heights [m].
-    speed : float
+    speed_m_s : float
         Vehicle speed [m/s], > 0.
     start : float
         Time the tire reaches the first sample [s], >= 0.
@@ -498,7 +498,7 @@ class ProfileRoad(Road):
 
     distance: np.ndarray
     height: np.ndarray
-    speed: float = 10.0
+    speed_m_s: float = 10.0
     start: float = 0.0
     _spline: object = field(init=False, repr=False)
 
@@ -518,12 +518,12 @@ class ProfileRoad(Road):
         h.setflags(write=False)
         object.__setattr__(self, "distance", d)
         object.__setattr__(self, "height", h)
-        object.__setattr__(self, "speed", _check("speed", self.speed, positive=True))
+        object.__setattr__(self, "speed_m_s", _check("speed_m_s", self.speed_m_s, positive=True))
         object.__setattr__(self, "start", _check("start", self.start, nonneg=True))
         object.__setattr__(self, "_spline", CubicSpline(d, h, bc_type="natural"))
 
     @classmethod
-    def from_csv(cls, path: str | Path, speed: float, start: float = 0.0) -> ProfileRoad:
+    def from_csv(cls, path: str | Path, speed_m_s: float, start: float = 0.0) -> ProfileRoad:
         """Read ``distance [m], height [m]`` rows (an optional header line is skipped).
 
         Raises
@@ -551,20 +551,20 @@ class ProfileRoad(Road):
         if len(rows) < 2:
             raise ValueError(f"{path}: need at least 2 profile rows")
         arr = np.array(rows)
-        return cls(arr[:, 0], arr[:, 1], speed=speed, start=start)
+        return cls(arr[:, 0], arr[:, 1], speed_m_s=speed_m_s, start=start)
 
     @property
     def duration(self) -> float:
         """Time to drive the whole profile [s]."""
-        return (self.distance[-1] - self.distance[0]) / self.speed
+        return (self.distance[-1] - self.distance[0]) / self.speed_m_s
 
     @property
     def max_frequency(self) -> float:  # type: ignore[override]
-        return self.speed / (2.0 * float(np.min(np.diff(self.distance))))
+        return self.speed_m_s / (2.0 * float(np.min(np.diff(self.distance))))
 
     def _x(self, t):
         t = np.asarray(t, dtype=float)
-        x = self.distance[0] + self.speed * (t - self.start)
+        x = self.distance[0] + self.speed_m_s * (t - self.start)
         return np.clip(x, self.distance[0], self.distance[-1]), t
 
     def displacement(self, t):
@@ -574,7 +574,7 @@ class ProfileRoad(Road):
     def velocity(self, t):
         x, t = self._x(t)
         on = (t >= self.start) & (t <= self.start + self.duration)
-        return np.where(on, self.speed * self._spline(x, 1), 0.0)
+        return np.where(on, self.speed_m_s * self._spline(x, 1), 0.0)
 
     def breakpoints(self, duration: float) -> np.ndarray:
         return _inside([self.start, self.start + self.duration], duration)
@@ -584,6 +584,6 @@ class ProfileRoad(Road):
             "kind": "csv",
             "samples": int(self.distance.size),
             "length_m": float(self.distance[-1] - self.distance[0]),
-            "speed_m_s": self.speed,
+            "speed_m_s": self.speed_m_s,
             "start_s": self.start,
         }

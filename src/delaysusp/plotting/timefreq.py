@@ -11,15 +11,18 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from ..analysis.response import FrequencyResponse  # noqa: E402
+from ..model.outputs import OUTPUTS
 from ..signals.timefreq import BandPower, Spectrogram  # noqa: E402
 
 __all__ = ["plot_spectrograms", "plot_band_power", "plot_frequency_response"]
 
-SIGNAL_LABELS = {
-    "body_acceleration": ("body acceleration", "(m/s²)²/Hz"),
-    "suspension_travel": ("suspension travel", "m²/Hz"),
-    "tire_load": ("dynamic tire load", "N²/Hz"),
-}
+
+def _psd_unit(unit: str) -> str:
+    return f"({unit})²/Hz" if "/" in unit else f"{unit}²/Hz"
+
+
+#: Output name -> (title, unit of its energy density).
+SIGNAL_LABELS = {q.name: (q.title, _psd_unit(q.pretty_unit)) for q in OUTPUTS}
 
 
 def _mark_crossings(ax, crossings_hz: Sequence[float], fmax: float, horizontal: bool) -> None:

@@ -11,11 +11,11 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from ..model.outputs import OUTPUT_NAMES  # noqa: E402
 from ..plotting.chart import plot_stability_chart  # noqa: E402
 from ..plotting.roots import plot_spectral_abscissa  # noqa: E402
 from ..plotting.timefreq import plot_band_power, plot_frequency_response, plot_spectrograms  # noqa: E402
 from ..plotting.timeseries import plot_time_series  # noqa: E402
-from ..signals.indices import INDEX_NAMES  # noqa: E402
 from ..signals.timefreq import Spectrogram  # noqa: E402
 from ..studies.paper import (  # noqa: E402
     CR_STABLE,
@@ -66,7 +66,7 @@ REPORT_FIGURES = [
             "are left out).",
             f"Fig. {SPECTROGRAM_FIGURE[name]}",
         )
-        for name in INDEX_NAMES
+        for name in OUTPUT_NAMES
     ),
     ReportFigure(
         "band_power_body_acceleration",

@@ -24,7 +24,8 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..signals.indices import INDEX_NAMES
+from .._util.jsonclean import clean_json
+from ..model.outputs import OUTPUT_NAMES
 from ..studies.paper import (
     BAND_EDGES,
     COMFORT_ROAD_CLASS,
@@ -271,7 +272,7 @@ def report_blocks(study: PaperStudy, figures) -> list[Block]:
     worst3 = max(abs(r.rel_diff) for r in t3)
     holds = sum(c.holds for c in claims)
     low_share = min(
-        float(study.band_powers[(n, t)].share[0]) for n in INDEX_NAMES for t in TABLE4_DELAYS
+        float(study.band_powers[(n, t)].share[0]) for n in OUTPUT_NAMES for t in TABLE4_DELAYS
     )
     lift = lift_off_cases(study)
     blow = study.rightmost[(CR_UNSTABLE, 0.026)].roots[0]
@@ -412,7 +413,7 @@ def report_blocks(study: PaperStudy, figures) -> list[Block]:
             "critical crossing is): both inside 0-20 Hz."
         )
     )
-    for name in INDEX_NAMES:
+    for name in OUTPUT_NAMES:
         f = next(x for x in figures if x.name.endswith(f"spectrogram_{name}"))
         b.append(_fig(f.file, f.caption))
     if "band_power_body_acceleration" in fig:
@@ -628,20 +629,6 @@ def _remove_stale_partials(parent: Path, name: str) -> None:
             pass
 
 
-def _clean(obj):
-    if isinstance(obj, float):
-        return obj if math.isfinite(obj) else None
-    if isinstance(obj, dict):
-        return {str(k): _clean(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_clean(v) for v in obj]
-    if isinstance(obj, complex):
-        return {"re": obj.real, "im": obj.imag}
-    if hasattr(obj, "item") and callable(obj.item):
-        return _clean(obj.item())
-    return obj
-
-
 def _publish_modes(out: Path) -> None:
     """World-readable report: 0755 directories, 0644 files (mkdtemp makes 0700).
 
@@ -745,7 +732,7 @@ def write_report(
             "tables": {k: t.to_dict() for k, t in tables.items() if k != "frequency_response"},
             "files": files,
         }
-        text = json.dumps(_clean(results), indent=1, allow_nan=False, ensure_ascii=False)
+        text = json.dumps(clean_json(results), indent=1, allow_nan=False, ensure_ascii=False)
         (tmp / "results.json").write_text(text + "\n", encoding="utf-8")
         (tmp / MARKER).write_text("written by delaysusp reproduce\n", encoding="utf-8")
         tick("results.json")

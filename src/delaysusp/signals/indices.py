@@ -17,12 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["INDEX_NAMES", "INDEX_UNITS", "rms", "peak", "tire_load_ratio", "envelope_growth_rate"]
-
-#: The three indices of the paper's Tables 3-4, in output order.
-INDEX_NAMES = ("body_acceleration", "suspension_travel", "tire_load")
-#: Their units.
-INDEX_UNITS = {"body_acceleration": "m/s^2", "suspension_travel": "m", "tire_load": "N"}
+__all__ = ["rms", "peak", "tire_load_ratio", "envelope_growth_rate"]
 
 
 def rms(t, y) -> float:

@@ -31,9 +31,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..model.quarter_car import QUARTER_CAR_STATES, QuarterCar, quarter_car_dde
+from ..model.outputs import OUTPUT_NAMES, OUTPUT_UNITS, STATE_NAMES
+from ..model.quarter_car import QuarterCar, quarter_car_dde
 from ..model.roads import Road
-from ..signals.indices import INDEX_NAMES
 from .integrate import (
     DEFAULT_STATE_BOUND,
     ForceLaw,
@@ -43,19 +43,7 @@ from .integrate import (
     prepare_grid,
 )
 
-__all__ = ["SimulationResult", "BatchResult", "simulate", "simulate_batch", "SIGNAL_UNITS"]
-
-#: Units of every signal in :attr:`SimulationResult.signals`, also used for CSV headers.
-SIGNAL_UNITS = {
-    "body_acceleration": "m_s2",
-    "suspension_travel": "m",
-    "tire_load": "N",
-    "road_displacement": "m",
-    "z1": "m",
-    "z2": "m",
-    "z1_dot": "m_s",
-    "z2_dot": "m_s",
-}
+__all__ = ["SimulationResult", "BatchResult", "simulate", "simulate_batch"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -131,11 +119,7 @@ class SimulationResult:
             "tire_liftoff_ratio": self.tire_liftoff_ratio,
             "diverged": self.diverged,
             "diverged_at": self.diverged_at,
-            "units": {
-                "body_acceleration": "m/s^2",
-                "suspension_travel": "m",
-                "tire_load": "N",
-            },
+            "units": dict(OUTPUT_UNITS),
         }
         if self.car is not None:
             out["model"] = self.car.to_dict()
@@ -160,7 +144,7 @@ def _validate(tau: float, duration: float, dt: float | None) -> tuple[float, flo
 
 
 def _result(car, road, tau, duration, traj, output_series) -> SimulationResult:
-    names = INDEX_NAMES
+    names = OUTPUT_NAMES
     rms_v = traj.rms
     static = car.static_tire_load
     if output_series:
@@ -172,7 +156,7 @@ def _result(car, road, tau, duration, traj, output_series) -> SimulationResult:
         signals["road_displacement"] = (
             np.asarray(road.displacement(t), dtype=float) if road is not None else 0 * t
         )
-        for k, name in enumerate(QUARTER_CAR_STATES):
+        for k, name in enumerate(STATE_NAMES):
             signals[name] = x[:, k].copy()
     else:
         t, signals = np.zeros(0), {}
@@ -396,8 +380,8 @@ def simulate_batch(
             g = grids[tau] = prepare_grid(road.displacement, 1, duration, dt_of[tau], tau, bps)
         return g
 
-    rms = {k: np.zeros(size) for k in INDEX_NAMES}
-    peak = {k: np.zeros(size) for k in INDEX_NAMES}
+    rms = {k: np.zeros(size) for k in OUTPUT_NAMES}
+    peak = {k: np.zeros(size) for k in OUTPUT_NAMES}
     ratio = np.zeros(size)
     diverged = np.zeros(size, dtype=bool)
     diverged_at = np.full(size, np.nan)
@@ -418,7 +402,7 @@ def simulate_batch(
                 grid=grid_of(tau),
             )
             r = traj.rms
-            for k, name in enumerate(INDEX_NAMES):
+            for k, name in enumerate(OUTPUT_NAMES):
                 rms[name][i] = r[k]
                 peak[name][i] = traj.peak[k]
             ratio[i] = r[2] / car.static_tire_load

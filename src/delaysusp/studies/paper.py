@@ -42,10 +42,10 @@ from ..analysis.response import (
 from ..analysis.roots import CharacteristicRoots, characteristic_roots, count_unstable_roots
 from ..analysis.stability import StabilityAnalysis, quarter_car_stability
 from ..model.axes import Axis
+from ..model.outputs import OUTPUT_NAMES
 from ..model.quarter_car import PAPER_TABLE2, QuarterCar, quarter_car_dde
 from ..model.roads import KMH, PAPER_FIT_BUMP, PAPER_FIT_DURATION, ISO8608Road, SpeedBump
 from ..signals.comfort import weighted_rms
-from ..signals.indices import INDEX_NAMES
 from ..signals.timefreq import BandPower, Spectrogram, band_power, spectrogram
 from ..simulation.simulate import SimulationResult, simulate
 
@@ -454,7 +454,7 @@ class PaperStudy:
                 for (cr, tau), r in self.simulations.items()
             },
             "table4_growth_percent": {
-                f"tau={tau:g}": {n: self.growth(tau, n) for n in INDEX_NAMES}
+                f"tau={tau:g}": {n: self.growth(tau, n) for n in OUTPUT_NAMES}
                 for tau in TABLE4_DELAYS[1:]
             },
             "band_power": {
@@ -479,7 +479,7 @@ class PaperStudy:
                             "peak_gain": float(np.max(fr.gain(name))),
                             "at_hz": float(fr.frequencies_hz[np.argmax(fr.gain(name))]),
                         }
-                        for name in INDEX_NAMES
+                        for name in OUTPUT_NAMES
                     },
                 }
                 for cr, frs in self.responses.items()
@@ -539,7 +539,7 @@ def _random_road_aw(car: QuarterCar, tau: float, stable: bool) -> float | None:
     """
     if not stable:
         return None
-    road = ISO8608Road(road_class=COMFORT_ROAD_CLASS, speed=COMFORT_SPEED_KMH * KMH)
+    road = ISO8608Road(road_class=COMFORT_ROAD_CLASS, speed_m_s=COMFORT_SPEED_KMH * KMH)
     return iso8608_weighted_rms(car, tau, road)
 
 
@@ -626,7 +626,7 @@ def _run_study(car, road, duration, on_step) -> PaperStudy:
         fs = 1.0 / r.dt
         bands = [(lo, hi) for lo, hi in zip(BAND_EDGES[:-1], BAND_EDGES[1:], strict=True)]
         bands.append((BAND_EDGES[-1], fs / 2))
-        for name in INDEX_NAMES:
+        for name in OUTPUT_NAMES:
             spec = spectrogram(r.signals[name], fs)
             study.spectrograms[(name, tau)] = spec
             study.band_powers[(name, tau)] = band_power(spec, bands)
@@ -799,7 +799,7 @@ def compare_with_paper(study: PaperStudy) -> list[ComparisonRow]:
     ):
         for tau in delays:
             r = study.simulations[(cr, tau)]
-            for k, name in enumerate(INDEX_NAMES):
+            for k, name in enumerate(OUTPUT_NAMES):
                 text = table[tau][k]
                 reason = _FIT
                 if name == "suspension_travel":
@@ -817,7 +817,7 @@ def compare_with_paper(study: PaperStudy) -> list[ComparisonRow]:
                     )
                 )
     for tau in TABLE4_DELAYS[1:]:
-        for k, name in enumerate(INDEX_NAMES):
+        for k, name in enumerate(OUTPUT_NAMES):
             rows.append(
                 _row(
                     f"Table 4 growth, τ = {tau:g} s vs 0.024 s, {SIGNAL_TITLES[name]}",
@@ -900,7 +900,7 @@ def paper_claims(study: PaperStudy) -> list[Claim]:
     )
     low = {
         (n, t): float(study.band_powers[(n, t)].share[0])
-        for n in INDEX_NAMES
+        for n in OUTPUT_NAMES
         for t in TABLE4_DELAYS
     }
     claims.append(
@@ -909,7 +909,7 @@ def paper_claims(study: PaperStudy) -> list[Claim]:
             "0-20 Hz power is clearly larger than the other bands",
             "0-20 Hz share of energy: "
             + ", ".join(
-                f"{100 * min(low[(n, t)] for t in TABLE4_DELAYS):.2f} %" for n in INDEX_NAMES
+                f"{100 * min(low[(n, t)] for t in TABLE4_DELAYS):.2f} %" for n in OUTPUT_NAMES
             )
             + " (smallest over the three delays; body acceleration, travel, tire load)",
             all(v > 0.5 for v in low.values()),
@@ -964,7 +964,7 @@ def report_tables(
             ["tire stiffness k1", car.tire_stiffness, "N/m", "Table 2"],
             ["base damping c2", car.base_damping, "N·s/m", "Table 2"],
             ["adjustable damping c_r", "800 and 1300", "N·s/m", "section 4"],
-            ["speed v", study.road.speed / KMH, "km/h", "section 4"],
+            ["speed v", study.road.speed_m_s / KMH, "km/h", "section 4"],
             ["bump height h", study.road.height, "m", "fitted to Tables 3-4 (not printed)"],
             ["bump length L", study.road.length, "m", "fitted to Tables 3-4 (not printed)"],
             ["tire reaches the bump at", study.road.start, "s", "our choice"],
@@ -1088,7 +1088,7 @@ def report_tables(
         (4, CR_UNSTABLE, TABLE4_DELAYS, PAPER_TABLE4),
     ):
         trows = []
-        for k, name in enumerate(INDEX_NAMES):
+        for k, name in enumerate(OUTPUT_NAMES):
             for tau in delays:
                 ours = study.simulations[(cr, tau)].rms[name]
                 p = _value(paper[tau][k])
@@ -1227,7 +1227,7 @@ def report_tables(
     fr_data = []
     for cr, frs in study.responses.items():
         for fr in frs:
-            for name in INDEX_NAMES:
+            for name in OUTPUT_NAMES:
                 fr_cols.append(
                     Column(
                         f"|{name}| c_r={cr:g} τ={fr.tau:g}", f"{name}_cr{cr:g}_tau{fr.tau:g}", ".4g"

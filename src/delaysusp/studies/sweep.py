@@ -61,7 +61,7 @@ from ..simulation.laws import ConstantDamping, ControlLaw, force_vector
 
 __all__ = [
     "INDEX_COLUMNS",
-    "INDEX_UNITS",
+    "COLUMN_UNITS",
     "SweepSpec",
     "SweepResult",
     "evaluate_case",
@@ -89,7 +89,7 @@ INDEX_COLUMNS = (
     "dt",
 )
 #: Units of the index columns (also written to the ``.meta.json`` sidecar).
-INDEX_UNITS = {
+COLUMN_UNITS = {
     "rms_body_acceleration": "m/s^2",
     "rms_suspension_travel": "m",
     "rms_tire_load": "N",
@@ -302,7 +302,7 @@ class SweepSpec:
             "dt_s": self.dt,
             "state_bound": self.state_bound,
             "columns": self.columns,
-            "units": INDEX_UNITS,
+            "units": COLUMN_UNITS,
         }
 
 
