@@ -1,30 +1,35 @@
-"""Progress bars on stderr (tqdm), silenced by ``--quiet``."""
+"""Progress reporting from the computing core: an optional callback, never a progress bar.
+
+A long computation takes ``progress: ProgressCallback | None`` and calls
+``progress(done, total)`` as work finishes. The CLI passes a tqdm bar
+(:func:`delaysusp.cli.progress.progress_bar`); a notebook may pass anything,
+or nothing.
+"""
 
 from __future__ import annotations
 
-import sys
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from typing import TypeVar
-
-from tqdm import tqdm
 
 T = TypeVar("T")
 
-__all__ = ["progress"]
+__all__ = ["ProgressCallback", "track"]
+
+#: ``callback(done, total)``: ``done`` of ``total`` units of work are finished.
+ProgressCallback = Callable[[int, int], None]
 
 
-def progress(
-    items: Iterable[T],
-    *,
-    total: int | None = None,
-    desc: str = "",
-    quiet: bool = False,
-    unit: str = "it",
+def track(
+    items: Iterable[T], progress: ProgressCallback | None, total: int | None = None
 ) -> Iterator[T]:
-    """Iterate with a progress bar and ETA on stderr unless ``quiet``."""
-    if quiet:
+    """Yield ``items``, reporting ``progress(k, total)`` after the k-th one is consumed."""
+    if progress is None:
         yield from items
         return
-    yield from tqdm(
-        items, total=total, desc=desc, unit=unit, file=sys.stderr, dynamic_ncols=True, leave=False
-    )
+    if total is None:
+        items = list(items)
+        total = len(items)
+    progress(0, total)
+    for k, item in enumerate(items, 1):
+        yield item
+        progress(k, total)

@@ -25,11 +25,11 @@ random cells are always re-checked with the spectral method.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from .._util.progress import ProgressCallback, track
 from ..model.axes import Axis
 from ..model.quarter_car import QuarterCar, quarter_car_dde
 from .quasipoly import QuasiPolynomial
@@ -405,7 +405,7 @@ def stability_chart(
     spot_checks: int = 8,
     seed: int = 0,
     chunk: int = 4096,
-    progress: Callable | None = None,
+    progress: ProgressCallback | None = None,
 ) -> StabilityChart:
     """Right-half-plane root count over the ``x``-``y`` grid.
 
@@ -422,8 +422,7 @@ def stability_chart(
     chunk : int
         Parameter sets per batch.
     progress : callable, optional
-        ``progress(iterable, total=..., desc=...)`` wrapper (e.g.
-        :func:`delaysusp._util.progress.progress`).
+        ``progress(done, total)`` after each chunk of cells.
 
     Returns
     -------
@@ -460,8 +459,7 @@ def stability_chart(
     delicate = np.zeros(K, dtype=bool)
     n0 = np.zeros(K, dtype=int)
     starts = range(0, K, chunk)
-    if progress is not None:
-        starts = progress(starts, total=len(starts), desc="stability chart")
+    starts = track(starts, progress, total=len(starts))
     for a in starts:
         b = min(K, a + chunk)
         cr = batched_crossings(P[a:b], Q[a:b])

@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
+from .._util.progress import ProgressCallback, track
 from ..model.dde import LinearDDE
 from .quasipoly import QuasiPolynomial
 from .roots import characteristic_roots
@@ -67,7 +67,7 @@ def root_locus(
     taus,
     count: int = 4,
     *,
-    progress: Callable | None = None,
+    progress: ProgressCallback | None = None,
 ) -> RootLocus:
     """Track the ``count`` rightmost roots (``Im >= 0``) over the delays ``taus``.
 
@@ -79,7 +79,7 @@ def root_locus(
     count : int
         Roots per delay.
     progress : callable, optional
-        ``progress(iterable, total=..., desc=...)`` wrapper.
+        ``progress(done, total)`` after each delay.
 
     Returns
     -------
@@ -95,8 +95,7 @@ def root_locus(
     nodes = np.empty(T, dtype=int)
     conv = np.empty(T, dtype=bool)
     it = range(T)
-    if progress is not None:
-        it = progress(it, total=T, desc="root locus")
+    it = track(it, progress, total=T)
     prev = None
     for k in it:
         r = characteristic_roots(system, float(taus[k]), count)

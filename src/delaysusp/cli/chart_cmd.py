@@ -6,7 +6,6 @@ import argparse
 import sys
 
 from .._util.fileio import atomic_write_text
-from .._util.progress import progress
 from ..analysis.chart import stability_chart
 from ..model.axes import parse_axis
 from .common import (
@@ -17,6 +16,7 @@ from .common import (
     number,
     print_json,
 )
+from .progress import progress_bar
 
 NAME = "chart"
 HELP = "number of right-half-plane roots over a grid of two parameters (NAME:START:STOP:COUNT)"
@@ -55,14 +55,10 @@ def run(args: argparse.Namespace) -> int:
     except ValueError as exc:
         raise CliError(str(exc)) from None
     try:
-        chart = stability_chart(
-            x,
-            y,
-            car,
-            tau=args.tau,
-            spot_checks=int(args.spot_checks),
-            progress=lambda it, **kw: progress(it, quiet=args.quiet, **kw),
-        )
+        with progress_bar("stability chart", quiet=args.quiet) as bar:
+            chart = stability_chart(
+                x, y, car, tau=args.tau, spot_checks=int(args.spot_checks), progress=bar
+            )
     except ValueError as exc:
         raise CliError(str(exc)) from None
     if args.csv:

@@ -6,7 +6,6 @@ import argparse
 import math
 
 from .._util.fileio import atomic_write_text
-from .._util.progress import progress
 from ..analysis.roots import CharacteristicRoots, characteristic_roots
 from ..model.axes import parse_axis
 from ..model.quarter_car import quarter_car_dde
@@ -18,6 +17,7 @@ from .common import (
     number,
     print_json,
 )
+from .progress import progress_bar
 
 NAME = "roots"
 HELP = "rightmost characteristic roots (spectral collocation + Newton) at a delay, or over tau"
@@ -85,12 +85,8 @@ def _run_locus(args, car) -> int:
         raise CliError(f"--locus must be a tau axis, got {axis.name!r}")
     from ..analysis.locus import root_locus
 
-    locus = root_locus(
-        quarter_car_dde(car),
-        axis.values,
-        int(args.count),
-        progress=lambda it, **kw: progress(it, quiet=args.quiet, **kw),
-    )
+    with progress_bar("root locus", quiet=args.quiet, unit="delay") as bar:
+        locus = root_locus(quarter_car_dde(car), axis.values, int(args.count), progress=bar)
     tmax = max(axis.start, axis.stop)
     analysis = quarter_car_stability(car, tmax) if tmax > 0 else None
     if args.csv:

@@ -12,6 +12,7 @@ import io
 import math
 
 from .._util.fileio import atomic_write_text
+from .._util.progress import track
 from ..model.outputs import SIGNALS
 from ..model.roads import (
     KMH,
@@ -33,6 +34,7 @@ from .common import (
     number,
     print_json,
 )
+from .progress import progress_bar
 
 __all__ = [
     "NAME",
@@ -322,24 +324,24 @@ def run(args: argparse.Namespace) -> int:
         dde = quarter_car_dde(car)
         dt = min(default_step(dde, t, road.max_frequency, args.duration) for t in taus)
     keep = True  # series are needed for the ISO 2631 weighting; one run's series are small
-    from .._util.progress import progress
 
     results = []
-    for tau in progress(taus, total=len(taus), desc="simulate", quiet=args.quiet or len(taus) < 2):
-        try:
-            results.append(
-                simulate(
-                    car,
-                    tau,
-                    road,
-                    args.duration,
-                    dt,
-                    output_series=keep,
-                    state_bound=args.state_bound,
+    with progress_bar("simulate", quiet=args.quiet or len(taus) < 2, unit="delay") as bar:
+        for tau in track(taus, bar):
+            try:
+                results.append(
+                    simulate(
+                        car,
+                        tau,
+                        road,
+                        args.duration,
+                        dt,
+                        output_series=keep,
+                        state_bound=args.state_bound,
+                    )
                 )
-            )
-        except ValueError as exc:
-            raise CliError(str(exc)) from None
+            except ValueError as exc:
+                raise CliError(str(exc)) from None
     if args.out:
         write_series_csv(args.out, results)
     if args.plot:

@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import argparse
 
+from ..model.outputs import OUTPUT_NAMES
 from ..signals.timefreq import parse_bands
-from ..studies.timefreq import SIGNALS, TimeFrequencyResult, time_frequency_study
+from ..studies.timefreq import TimeFrequencyResult, time_frequency_study
 from .common import (
     CliError,
     add_model_options,
@@ -14,6 +15,7 @@ from .common import (
     number,
     print_json,
 )
+from .progress import progress_bar
 from .simulate_cmd import add_road_options, add_simulation_options, road_from_args, taus_from_args
 
 NAME = "timefreq"
@@ -34,7 +36,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
     g = parser.add_argument_group("time-frequency analysis")
     g.add_argument(
         "--signal",
-        choices=(*SIGNALS, "all"),
+        choices=(*OUTPUT_NAMES, "all"),
         default="body_acceleration",
         help="signal to analyse (default: %(default)s; 'all' for the figure grid)",
     )
@@ -104,24 +106,25 @@ def format_summary(result: TimeFrequencyResult) -> str:
 def run(args: argparse.Namespace) -> int:
     car = model_from_args(args)
     road = road_from_args(args)
-    signals = SIGNALS if args.signal == "all" else (args.signal,)
+    signals = OUTPUT_NAMES if args.signal == "all" else (args.signal,)
     try:
-        result = time_frequency_study(
-            car,
-            taus_from_args(args),
-            road,
-            args.duration,
-            signals=signals,
-            dt=args.dt,
-            bands=args.bands,
-            method=args.method,
-            sample_rate=args.sample_rate,
-            segment_length=args.segment_length,
-            hop=args.hop,
-            window=args.window,
-            state_bound=args.state_bound,
-            quiet=args.quiet,
-        )
+        with progress_bar("simulate + analyse", quiet=args.quiet, unit="delay") as bar:
+            result = time_frequency_study(
+                car,
+                taus_from_args(args),
+                road,
+                args.duration,
+                signals=signals,
+                dt=args.dt,
+                bands=args.bands,
+                method=args.method,
+                sample_rate=args.sample_rate,
+                segment_length=args.segment_length,
+                hop=args.hop,
+                window=args.window,
+                state_bound=args.state_bound,
+                progress=bar,
+            )
     except ValueError as exc:
         raise CliError(str(exc)) from None
     if args.out or args.band_plot:

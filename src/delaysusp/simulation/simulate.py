@@ -31,6 +31,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .._util.progress import ProgressCallback, track
 from ..model.outputs import OUTPUT_NAMES, OUTPUT_UNITS, STATE_NAMES
 from ..model.quarter_car import QuarterCar, quarter_car_dde
 from ..model.roads import Road
@@ -307,7 +308,7 @@ def simulate_batch(
     state_bound: float = DEFAULT_STATE_BOUND,
     workers: int | None = None,
     chunk: int = 64,
-    quiet: bool = True,
+    progress: ProgressCallback | None = None,
 ) -> BatchResult:
     """Many simulations over one road, spread over all CPU cores.
 
@@ -336,8 +337,8 @@ def simulate_batch(
         Threads (default: ``os.cpu_count()``).
     chunk : int
         Cases per task.
-    quiet : bool
-        No progress bar on stderr.
+    progress : callable, optional
+        ``progress(done, total)`` after each chunk of cases.
 
     Returns
     -------
@@ -413,17 +414,15 @@ def simulate_batch(
                 results[i] = _result(car, road, tau, duration, traj, True)
         return hi - lo
 
-    from .._util.progress import progress
-
     bounds = [(lo, min(lo + chunk, size)) for lo in range(0, size, chunk)]
     nworkers = workers or os.cpu_count() or 1
     if nworkers == 1 or len(bounds) == 1:
-        for lo, hi in progress(bounds, total=len(bounds), desc="simulate", quiet=quiet):
+        for lo, hi in track(bounds, progress):
             work(lo, hi)
     else:
         with ThreadPoolExecutor(max_workers=nworkers) as pool:
             futures = [pool.submit(work, lo, hi) for lo, hi in bounds]
-            for fut in progress(futures, total=len(futures), desc="simulate", quiet=quiet):
+            for fut in track(futures, progress):
                 fut.result()
     return BatchResult(
         cars=car_list,

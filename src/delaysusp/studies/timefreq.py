@@ -18,8 +18,9 @@ from fractions import Fraction
 import numpy as np
 from scipy.signal import resample_poly
 
-from .._util.progress import progress
+from .._util.progress import ProgressCallback, track
 from ..analysis.stability import quarter_car_stability
+from ..model.outputs import OUTPUT_NAMES
 from ..model.quarter_car import QuarterCar, quarter_car_dde
 from ..model.roads import Road
 from ..signals.comfort import weighted_rms
@@ -35,14 +36,12 @@ from ..simulation.integrate import default_step
 from ..simulation.simulate import simulate
 
 __all__ = [
-    "SIGNALS",
     "TimeFrequencyItem",
     "TimeFrequencyResult",
     "time_frequency_study",
     "decimate_to",
 ]
 
-SIGNALS = ("body_acceleration", "suspension_travel", "tire_load")
 #: Highest analysis rate [Hz]: the integration step is shortened to divide it.
 MAX_SAMPLE_RATE = 20_000.0
 
@@ -137,7 +136,7 @@ def time_frequency_study(
     hop: int | None = None,
     window: str = "hann",
     state_bound: float | None = None,
-    quiet: bool = True,
+    progress: ProgressCallback | None = None,
 ) -> TimeFrequencyResult:
     """Simulate each delay and analyse each signal.
 
@@ -150,7 +149,7 @@ def time_frequency_study(
     duration : float
         Simulated time [s].
     signals : sequence of str
-        Any of :data:`SIGNALS`.
+        Any of :data:`OUTPUT_NAMES`.
     bands : list of (float, float), optional
         Bands [Hz]; default 20 Hz bands up to the analysis Nyquist frequency.
     method : {"stft", "cwt"}
@@ -159,9 +158,9 @@ def time_frequency_study(
     segment_length, hop, window
         STFT options (see :func:`delaysusp.signals.timefreq.spectrogram`).
     """
-    unknown = [s for s in signals if s not in SIGNALS]
+    unknown = [s for s in signals if s not in OUTPUT_NAMES]
     if unknown:
-        raise ValueError(f"unknown signal {unknown[0]!r}; allowed: {', '.join(SIGNALS)}")
+        raise ValueError(f"unknown signal {unknown[0]!r}; allowed: {', '.join(OUTPUT_NAMES)}")
     if method not in ("stft", "cwt"):
         raise ValueError(f"unknown method {method!r}; allowed: stft, cwt")
     kwargs = {} if state_bound is None else {"state_bound": state_bound}
@@ -179,7 +178,7 @@ def time_frequency_study(
         )
     items: list[TimeFrequencyItem] = []
     rate = sample_rate
-    for tau in progress(list(taus), desc="simulate + analyse", quiet=quiet, unit="delay"):
+    for tau in track(list(taus), progress):
         step = dt
         if step is None:
             # the default step, shortened so that the analysis rate divides the sampling rate
