@@ -22,9 +22,9 @@ import time
 from pathlib import Path
 
 from delaysusp.model.axes import parse_axis
+from delaysusp.model.control_laws import ConstantDamping
 from delaysusp.model.quarter_car import PAPER_TABLE2
 from delaysusp.model.roads import SpeedBump
-from delaysusp.simulation.laws import ConstantDamping
 from delaysusp.studies.sweep import SweepSpec, run_chunk, run_sweep
 
 

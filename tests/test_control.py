@@ -5,23 +5,22 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from delaysusp.analysis.law_stability import law_stability, law_stability_chart
 from delaysusp.analysis.roots import count_unstable_roots
 from delaysusp.analysis.stability import quarter_car_stability
-from delaysusp.model.quarter_car import PAPER_TABLE2, quarter_car_dde
-from delaysusp.model.roads import SpeedBump
-from delaysusp.simulation.integrate import integrate_dde
-from delaysusp.simulation.laws import (
+from delaysusp.model.control_laws import (
     ConstantDamping,
     Groundhook,
     HybridSkyGround,
     OnOffSkyhook,
     Skyhook,
     damper_force,
-    law_stability,
-    law_stability_chart,
     make_law,
-    simulate_law,
 )
+from delaysusp.model.quarter_car import PAPER_TABLE2, quarter_car_dde
+from delaysusp.model.roads import SpeedBump
+from delaysusp.simulation.integrate import integrate_dde
+from delaysusp.simulation.simulate import simulate
 
 CAR = PAPER_TABLE2
 LINEAR = [
@@ -114,7 +113,7 @@ def test_chart_matches_scalar_analysis():
 
 
 def _run(law, tau, road, duration=3.0, dt=5e-4):
-    return simulate_law(CAR, law, tau, road, duration, dt)
+    return simulate(CAR, tau, road, duration, dt, law=law)
 
 
 def test_skyhook_force_sign_and_clipping_from_the_signals():
@@ -183,10 +182,10 @@ def test_clipping_bounds_the_growth_the_linear_law_predicts():
     a = law_stability(CAR, ConstantDamping(cr=1300.0), 0.1).analysis
     assert not a.is_stable_at(tau)
     road = SpeedBump(start=0.05)
-    ideal = simulate_law(CAR, ConstantDamping(cr=1300.0), tau, road, 60.0)
+    ideal = simulate(CAR, tau, road, 60.0, law=ConstantDamping(cr=1300.0))
     assert ideal.diverged
-    semi = simulate_law(
-        CAR, ConstantDamping(cr=1300.0, semiactive=True, c_max=1300.0), tau, road, 60.0
+    semi = simulate(
+        CAR, tau, road, 60.0, law=ConstantDamping(cr=1300.0, semiactive=True, c_max=1300.0)
     )
     assert not semi.diverged
     t_flat = road.start + road.crossing_time

@@ -7,9 +7,11 @@ import math
 import numpy as np
 import pytest
 
+from delaysusp.analysis.law_stability import law_stability
+from delaysusp.model.control_laws import ConstantDamping, Skyhook
 from delaysusp.model.quarter_car import PAPER_TABLE2
 from delaysusp.model.roads import KMH, ISO8608Road, SpeedBump
-from delaysusp.simulation.laws import ConstantDamping, Skyhook, law_stability, simulate_law
+from delaysusp.simulation.simulate import simulate
 from delaysusp.studies.design import comfort_vs_delay, design, evaluate, pareto_front
 
 CAR = PAPER_TABLE2
@@ -26,7 +28,7 @@ def test_design_beats_the_paper_setting_under_the_same_limits():
     assert res.best.comfort < 0.95 * res.paper.comfort
     assert res.improvement_over_paper > 0.05
     # independent re-evaluation of the recommended setting
-    r = simulate_law(CAR, res.best.law, 0.02, ROAD, 4.0)
+    r = simulate(CAR, 0.02, ROAD, 4.0, law=res.best.law)
     from delaysusp.signals.comfort import weighted_rms
 
     assert weighted_rms(r.signals["body_acceleration"], r.dt) == pytest.approx(

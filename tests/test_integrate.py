@@ -9,7 +9,8 @@ from delaysusp.model.dde import LinearDDE
 from delaysusp.model.quarter_car import PAPER_TABLE2, quarter_car_dde
 from delaysusp.model.roads import SpeedBump, StepRoad
 from delaysusp.simulation._mos import method_of_steps
-from delaysusp.simulation.integrate import ForceLaw, integrate_dde, node_grid
+from delaysusp.model.force_law import ForceLaw
+from delaysusp.simulation.integrate import integrate_dde, node_grid
 
 # A damped oscillator with delayed damping, forced so that x = (sin wt, w cos wt) for t >= 0
 W, K, C0, DD = 3.0, 4.0, 0.5, 0.8

@@ -6,10 +6,11 @@ import numpy as np
 import pytest
 
 from delaysusp.model.axes import parse_axis
+from delaysusp.model.control_laws import ConstantDamping, Skyhook
 from delaysusp.model.quarter_car import PAPER_TABLE2
 from delaysusp.model.roads import SpeedBump
 from delaysusp.signals.comfort import weighted_rms, weighted_rms_fast
-from delaysusp.simulation.laws import ConstantDamping, Skyhook, simulate_law
+from delaysusp.simulation.simulate import simulate
 from delaysusp.studies.sweep import INDEX_COLUMNS, SweepSpec, read_sweep, run_sweep
 
 
@@ -29,7 +30,7 @@ def test_row_equals_a_single_simulation_and_weighted_comfort():
     res = run_sweep(spec, workers=2)
     k = 7
     car, law, tau = spec.case(k)
-    r = simulate_law(car, law, tau, spec.road, spec.duration)
+    r = simulate(car, tau, spec.road, spec.duration, law=law)
     i, j = divmod(k, spec.y.count)
     for n, name in enumerate(("body_acceleration", "suspension_travel", "tire_load")):
         assert res.values[f"rms_{name}"][i, j] == r.rms[name]

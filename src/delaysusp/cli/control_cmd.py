@@ -8,16 +8,10 @@ from __future__ import annotations
 import argparse
 from dataclasses import replace
 
+from ..analysis.law_stability import law_stability, law_stability_chart
 from ..model.axes import parse_axis
-from ..signals.comfort import weighted_rms_fast
-from ..simulation.laws import (
-    LAWS,
-    ControlLaw,
-    law_stability,
-    law_stability_chart,
-    make_law,
-    simulate_law,
-)
+from ..model.control_laws import LAWS, ControlLaw, make_law
+from ..simulation.simulate import simulate
 from .common import (
     CliError,
     add_model_options,
@@ -160,14 +154,10 @@ def run(args: argparse.Namespace) -> int:
                 else [("semiactive", law)]
             )
             for damper, lw in variants:
-                r = simulate_law(car, lw, args.tau, road, args.duration, output_series=True)
+                r = simulate(car, args.tau, road, args.duration, law=lw)
                 row[damper] = {
                     "rms": r.rms,
-                    "weighted_rms_body_acceleration": weighted_rms_fast(
-                        r.signals["body_acceleration"], r.dt
-                    )
-                    if r.t.size > 1
-                    else None,
+                    "weighted_rms_body_acceleration": r.weighted_rms,
                     "tire_load_ratio": r.tire_load_ratio,
                     "diverged": r.diverged,
                     "diverged_at": r.diverged_at,

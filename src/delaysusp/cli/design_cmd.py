@@ -6,8 +6,15 @@ import argparse
 
 import numpy as np
 
-from ..simulation.laws import ConstantDamping, OnOffSkyhook
-from ..studies.design import DesignConstraints, comfort_vs_delay, design, pareto_front
+from ..model.control_laws import paper_damper
+from ..studies.design import (
+    DesignConstraints,
+    UnstableBaselineError,
+    comfort_vs_delay,
+    default_gain_range,
+    design,
+    pareto_front,
+)
 from .common import (
     CliError,
     add_model_options,
@@ -93,9 +100,11 @@ def run(args: argparse.Namespace) -> int:
     law = law_from_args(args)
     try:
         cons = DesignConstraints(args.max_travel, args.max_tire_load_ratio, args.statistic)
-        gr = None
-        if args.gain_min is not None or args.gain_max is not None:
-            gr = (args.gain_min or 0.0, args.gain_max if args.gain_max is not None else 5000.0)
+        default_lo, default_hi = default_gain_range(law)
+        gr = (
+            default_lo if args.gain_min is None else args.gain_min,
+            default_hi if args.gain_max is None else args.gain_max,
+        )
         res = design(
             car,
             law,
@@ -110,26 +119,22 @@ def run(args: argparse.Namespace) -> int:
         study = None
         front = None
         if args.plot or args.json:
-            lo = gr[0] if gr else (law.c_min if isinstance(law, OnOffSkyhook) else 0.0)
-            hi = (
-                gr[1]
-                if gr
-                else (law.c_max if np.isfinite(law.c_max) else 5000.0)
-                * (1 if isinstance(law, ConstantDamping) else 2)
-            )
             front = pareto_front(
                 car,
                 law,
                 args.tau,
                 road,
                 args.duration,
-                np.linspace(lo, hi, 21),
+                np.linspace(*gr, 21),
                 workers=args.workers and int(args.workers),
             )
             taus = np.linspace(0.0, max(2.5 * args.tau, 0.05), 26)
-            study = comfort_vs_delay(
-                car, ConstantDamping(cr=car.adjustable_damping), taus, road, args.duration
-            )
+            study = comfort_vs_delay(car, paper_damper(car), taus, road, args.duration)
+    except UnstableBaselineError:
+        raise CliError(
+            "the paper setting is unstable at this delay, so its travel and tire load are "
+            "no limits; give --max-travel and --max-tire-load-ratio"
+        ) from None
     except ValueError as exc:
         raise CliError(str(exc)) from None
     if args.plot:

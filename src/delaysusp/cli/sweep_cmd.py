@@ -26,6 +26,7 @@ from .common import (
     print_json,
 )
 from .control_cmd import add_law_options, law_from_args
+from .progress import progress_bar
 from .simulate_cmd import add_road_options, add_simulation_options, road_from_args
 
 __all__ = ["NAME", "HELP", "configure", "run"]
@@ -111,17 +112,18 @@ def run(args: argparse.Namespace) -> int:
     except ValueError as exc:
         raise CliError(str(exc)) from None
     try:
-        result = run_sweep(
-            spec,
-            args.out,
-            executor=args.executor,
-            workers=int(args.workers) if args.workers else None,
-            scheduler=args.scheduler,
-            chunk=int(args.chunk) if args.chunk else None,
-            resume=args.resume,
-            overwrite=args.overwrite,
-            quiet=args.quiet,
-        )
+        with progress_bar("sweep", quiet=args.quiet, unit="sim") as bar:
+            result = run_sweep(
+                spec,
+                args.out,
+                executor=args.executor,
+                workers=int(args.workers) if args.workers else None,
+                scheduler=args.scheduler,
+                chunk=int(args.chunk) if args.chunk else None,
+                resume=args.resume,
+                overwrite=args.overwrite,
+                progress=bar,
+            )
     except (FileExistsError, ValueError) as exc:
         raise CliError(str(exc)) from None
     except ImportError as exc:

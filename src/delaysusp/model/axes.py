@@ -49,7 +49,7 @@ PARAMETER_ALIASES = {
     "c2": "base_damping",
     "delay": "tau",
 }
-#: Control-law parameters (:mod:`delaysusp.simulation.laws`), accepted with ``control=True``.
+#: Control-law parameters (:mod:`delaysusp.model.control_laws`), accepted with ``control=True``.
 CONTROL_PARAMETER_UNITS = {
     "gain": "N*s/m",
     "sky_gain": "N*s/m",

@@ -9,38 +9,39 @@ Right-hand side and force laws
 ------------------------------
 ``x' = A x + B x_d + E w + b_force * F(law, params, x, x_d)``, with
 ``x_d = x(t - tau)`` and outputs
-``y = C x + C_d x_d + D w + d_force * F``. Law codes (``params`` layout):
+``y = C x + C_d x_d + D w + d_force * F``. Law codes are the members of
+:class:`~delaysusp.simulation.force_law.ForceLawKind` (``params`` layout):
 
-``LAW_NONE = 0``
+``NONE = 0``
     ``F = 0`` (the :class:`~delaysusp.model.quarter_car.LinearDDE` case).
-``LAW_CLIPPED_LINEAR = 1``
+``CLIPPED_LINEAR = 1``
     ``F = clip(g_d . x_d + g . x, f_min, f_max)``;
     ``params = [f_min, f_max, g_d (n), g (n)]``. With infinite bounds and
     ``g = 0`` this is ``B = b_force g_d^T`` (tests check the equality).
-``LAW_SEMIACTIVE = 2``
+``SEMIACTIVE = 2``
     Semi-active band evaluated entirely on the *delayed* state (a controller
     that clips its own delayed command): ``F* = g_d . x_d``, relative velocity
     ``v = r . x_d``; if ``F* v <= 0`` it gives ``c_min v``, else
     ``F = clip(F*, c_min v, c_max v)``. With a delay this is NOT passive: the
     current relative velocity may have changed sign, so the damper can do
-    positive work. The control laws of :mod:`delaysusp.simulation.laws` use
-    ``LAW_PASSIVE``/``LAW_ONOFF`` instead;
+    positive work. The control laws of :mod:`delaysusp.model.control_laws` use
+    ``PASSIVE``/``ONOFF`` instead;
     ``params = [c_min, c_max, g_d (n), r (n)]`` (skyhook: ``g_d`` picks
     ``c_sky z2'``; groundhook: ``-c_gnd z1'``).
-``LAW_PASSIVE = 3``
+``PASSIVE = 3``
     Delayed linear demand realised by a passive damper at the *current*
     relative velocity: ``F* = g_d . x_d``, ``v = r . x``,
     ``F = clip(F*, c_min v, c_max v)`` (bounds sorted by the sign of ``v``;
     ``F = 0`` when ``v = 0``, so ``c_max = inf`` is allowed). Hence
     ``F v >= c_min v^2 >= 0``: the damper never does positive work.
     ``params = [c_min, c_max, g_d (n), r (n)]``.
-``LAW_ONOFF = 4``
+``ONOFF = 4``
     On-off switching with a delayed decision: ``sigma = s . x_d``,
     ``v_d = r . x_d``; demand ``F* = c_max v_d`` if ``sigma v_d > 0`` else
-    ``c_min v_d``; realised as in ``LAW_PASSIVE`` at the current ``v = r . x``.
+    ``c_min v_d``; realised as in ``PASSIVE`` at the current ``v = r . x``.
     ``params = [c_min, c_max, s (n), r (n)]`` (on-off skyhook: ``s`` picks ``z2'``).
 
-A new law adds one branch to :func:`force` and a code constant; nothing else
+A new law adds one branch to :func:`force` and a member of ``ForceLawKind``; nothing else
 in the loop changes.
 """
 
@@ -49,11 +50,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-LAW_NONE = 0
-LAW_CLIPPED_LINEAR = 1
-LAW_SEMIACTIVE = 2
-LAW_PASSIVE = 3
-LAW_ONOFF = 4
+from ..model.force_law import ForceLawKind
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -76,7 +73,7 @@ def _band(demand, c_min, c_max, v):
 def force(law, params, x, xd):
     """Delayed actuator force ``F`` [N or model units] of law ``law`` (see module doc)."""
     n = x.shape[0]
-    if law == LAW_CLIPPED_LINEAR:
+    if law == ForceLawKind.CLIPPED_LINEAR:
         f = 0.0
         for j in range(n):
             f += params[2 + j] * xd[j] + params[2 + n + j] * x[j]
@@ -85,7 +82,7 @@ def force(law, params, x, xd):
         if f > params[1]:
             f = params[1]
         return f
-    if law == LAW_SEMIACTIVE:
+    if law == ForceLawKind.SEMIACTIVE:
         demand = 0.0
         v = 0.0
         for j in range(n):
@@ -102,14 +99,14 @@ def force(law, params, x, xd):
         if demand > hi:
             return hi
         return demand
-    if law == LAW_PASSIVE:
+    if law == ForceLawKind.PASSIVE:
         demand = 0.0
         v = 0.0
         for j in range(n):
             demand += params[2 + j] * xd[j]
             v += params[2 + n + j] * x[j]
         return _band(demand, params[0], params[1], v)
-    if law == LAW_ONOFF:
+    if law == ForceLawKind.ONOFF:
         sigma = 0.0
         vd = 0.0
         v = 0.0
@@ -142,7 +139,7 @@ def _affine(M, Md, Mw, vf, law, params, x, xd, w, out):
     _spmv_add(M, x, out)
     _spmv_add(Md, xd, out)
     _spmv_add(Mw, w, out)
-    if law != LAW_NONE:
+    if law != ForceLawKind.NONE:
         f = force(law, params, x, xd)
         for r in range(out.shape[0]):
             out[r] += vf[r] * f

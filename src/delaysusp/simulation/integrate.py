@@ -50,9 +50,9 @@ from typing import Literal
 import numpy as np
 
 from ..model.dde import LinearDDE
+from ..model.force_law import ForceLaw, ForceLawKind
 
 __all__ = [
-    "ForceLaw",
     "Trajectory",
     "integrate_dde",
     "node_grid",
@@ -78,49 +78,6 @@ MAX_STEP_PHASE = 0.1
 
 Forcing = Callable[[np.ndarray], np.ndarray]
 Method = Literal["compiled", "reference"]
-
-_LAW_CODES = {"none": 0, "clipped_linear": 1, "semiactive": 2, "passive": 3, "onoff": 4}
-
-
-@dataclass(frozen=True, eq=False)
-class ForceLaw:
-    """A delayed actuator force ``F``: enters ``x'`` through ``b_force``, ``y`` through ``d_force``.
-
-    Parameters
-    ----------
-    kind : {"clipped_linear", "semiactive", "passive", "onoff"}
-        Law (see :mod:`delaysusp.simulation._kernel`; :mod:`delaysusp.simulation.laws` builds them).
-        ``"passive"`` and ``"onoff"`` never do positive work; ``"semiactive"``
-        clips on the delayed relative velocity and can (kept for comparison).
-    params : array_like
-        Parameter array of the law, e.g. ``[f_min, f_max, g_d (n), g (n)]``.
-    b_force : array_like, shape (n,)
-        How ``F`` enters the state derivative (e.g. ``[0, 0, 1/m1, -1/m2]``).
-    d_force : array_like, shape (p,), optional
-        How ``F`` enters the outputs (zeros by default).
-    """
-
-    kind: Literal["clipped_linear", "semiactive", "passive", "onoff"]
-    params: np.ndarray
-    b_force: np.ndarray
-    d_force: np.ndarray | None = None
-
-    def __post_init__(self) -> None:
-        if self.kind not in ("clipped_linear", "semiactive", "passive", "onoff"):
-            raise ValueError(f"unknown force law {self.kind!r}")
-        params = np.array(self.params, dtype=float).ravel()
-        b = np.array(self.b_force, dtype=float).ravel()
-        if params.size != 2 + 2 * b.size:
-            raise ValueError(f"params must have 2 + 2 n = {2 + 2 * b.size} entries")
-        object.__setattr__(self, "params", params)
-        object.__setattr__(self, "b_force", b)
-        if self.d_force is not None:
-            object.__setattr__(self, "d_force", np.array(self.d_force, dtype=float).ravel())
-
-    @property
-    def code(self) -> int:
-        """Kernel law code."""
-        return _LAW_CODES[self.kind]
 
 
 @dataclass(frozen=True, eq=False)
@@ -327,7 +284,7 @@ def integrate_dde(
     if phi.shape != (n,) or not np.all(np.isfinite(phi)):
         raise ValueError(f"history must be {n} finite numbers")
     if force_law is None:
-        law, params, bf, df = 0, np.zeros(1), np.zeros(n), np.zeros(p)
+        law, params, bf, df = ForceLawKind.NONE, np.zeros(1), np.zeros(n), np.zeros(p)
     else:
         law, params, bf = force_law.code, force_law.params, force_law.b_force
         df = np.zeros(p) if force_law.d_force is None else force_law.d_force
@@ -408,18 +365,18 @@ class _RefSystem:
     def force(self, x, xd) -> float:
         n = x.size
         pr = self.params
-        if self.law == 1:
+        if self.law == ForceLawKind.CLIPPED_LINEAR:
             return float(np.clip(pr[2 : 2 + n] @ xd + pr[2 + n :] @ x, pr[0], pr[1]))
-        if self.law == 2:
+        if self.law == ForceLawKind.SEMIACTIVE:
             demand = pr[2 : 2 + n] @ xd
             v = pr[2 + n :] @ xd
             if demand * v <= 0:
                 return float(pr[0] * v)
             lo, hi = sorted((pr[0] * v, pr[1] * v))
             return float(np.clip(demand, lo, hi))
-        if self.law in (3, 4):  # passive band at the current relative velocity
+        if self.law in (ForceLawKind.PASSIVE, ForceLawKind.ONOFF):  # band at the current v
             v = float(pr[2 + n :] @ x)
-            if self.law == 3:
+            if self.law == ForceLawKind.PASSIVE:
                 demand = float(pr[2 : 2 + n] @ xd)
             else:
                 vd = float(pr[2 + n :] @ xd)

@@ -1,11 +1,13 @@
 """Time-domain simulation of the delayed quarter car over a road, and batches of them.
 
-:func:`simulate` integrates eq. (1) of [1]_ (through
-:func:`~delaysusp.model.quarter_car.quarter_car_dde` and
-:func:`~delaysusp.simulation.integrate.integrate_dde`) over a road from
-:mod:`delaysusp.model.roads` and returns the section-4 performance indices (RMS and
-peak of body acceleration, suspension travel and dynamic tire load) with the
-series. :func:`simulate_batch` runs many parameter sets (any model field and
+:func:`simulate` is the one entry for a case: it integrates eq. (1) of [1]_
+(:func:`~delaysusp.model.control_laws.closed_loop` and
+:func:`~delaysusp.simulation.integrate.integrate_dde`), with the car's own
+delayed damper or a control law of :mod:`delaysusp.model.control_laws` in its
+place, over a road from :mod:`delaysusp.model.roads`, and returns the section-4
+performance indices (RMS and peak of body acceleration, suspension travel and
+dynamic tire load), the ISO 2631-1 W_k comfort and the series. Sweeps, the
+control comparison, design and the CLI all call it. :func:`simulate_batch` runs many parameter sets (any model field and
 ``tau``) on all cores: the compiled kernel releases the GIL, so a thread pool
 runs one simulation per core with no copying, and only the indices come back
 unless series are asked for (memory grows with the batch, not with the steps).
@@ -28,23 +30,63 @@ import os
 from collections.abc import Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
 from .._util.progress import ProgressCallback, track
+from ..model.control_laws import ControlLaw, closed_loop
 from ..model.outputs import OUTPUT_NAMES, OUTPUT_UNITS, STATE_NAMES
 from ..model.quarter_car import QuarterCar, quarter_car_dde
 from ..model.roads import Road
 from .integrate import (
     DEFAULT_STATE_BOUND,
-    ForceLaw,
     Method,
     default_step,
     integrate_dde,
     prepare_grid,
 )
 
-__all__ = ["SimulationResult", "BatchResult", "simulate", "simulate_batch"]
+__all__ = [
+    "SimulationResult",
+    "BatchResult",
+    "simulate",
+    "simulate_batch",
+    "step_for",
+    "INDEX_COLUMNS",
+    "INDEX_UNITS",
+]
+
+#: Keys of :meth:`SimulationResult.indices`, in order (the sweep CSV columns after the axes).
+INDEX_COLUMNS = (
+    "rms_body_acceleration",
+    "rms_suspension_travel",
+    "rms_tire_load",
+    "diverged",
+    "peak_body_acceleration",
+    "peak_suspension_travel",
+    "peak_tire_load",
+    "diverged_at",
+    "weighted_rms_body_acceleration",
+    "tire_load_ratio",
+    "tire_load_peak_ratio",
+    "dt",
+)
+#: Unit of each of :data:`INDEX_COLUMNS` (also in the sweep's ``.meta.json`` sidecar).
+INDEX_UNITS = {
+    "rms_body_acceleration": "m/s^2",
+    "rms_suspension_travel": "m",
+    "rms_tire_load": "N",
+    "diverged": "0/1",
+    "peak_body_acceleration": "m/s^2",
+    "peak_suspension_travel": "m",
+    "peak_tire_load": "N",
+    "diverged_at": "s (empty: did not diverge)",
+    "weighted_rms_body_acceleration": "m/s^2 (ISO 2631-1 W_k)",
+    "tire_load_ratio": "1 (RMS dynamic / static load)",
+    "tire_load_peak_ratio": "1 (peak dynamic / static load)",
+    "dt": "s",
+}
 
 
 @dataclass(frozen=True, eq=False)
@@ -83,6 +125,10 @@ class SimulationResult:
         Requested duration [s].
     car : QuarterCar
     road : Road
+    law : ControlLaw or None
+        The law in place of the car's delayed damper (``None``: the car's ``c_r``).
+    steps : int
+        RK4 steps taken.
     """
 
     t: np.ndarray
@@ -100,6 +146,50 @@ class SimulationResult:
     road: Road | None = None
     steps: int = 0
     tire_liftoff_ratio: float | None = None
+    law: ControlLaw | None = None
+
+    def __repr__(self) -> str:
+        status = f"diverged at {self.diverged_at:.4g} s" if self.diverged else "ok"
+        damper = "c_r" if self.law is None else self.law.name
+        return (
+            f"SimulationResult(tau={self.tau:g} s, {damper}, {self.duration:g} s, dt={self.dt:.3g} s, "
+            f"RMS z2''={self.rms['body_acceleration']:.4g} m/s^2, {status})"
+        )
+
+    @cached_property
+    def weighted_rms(self) -> float | None:
+        """ISO 2631-1 W_k weighted RMS body acceleration ``a_w`` [m/s^2] (``None`` without series)."""
+        from ..signals.comfort import weighted_rms_fast
+
+        acc = self.signals.get("body_acceleration")
+        if acc is None or acc.size < 2:
+            return None
+        return weighted_rms_fast(acc, self.dt)
+
+    def indices(self) -> dict[str, float | bool | None]:
+        """The values of :data:`INDEX_COLUMNS` (RMS, peaks, comfort, ratios, step)."""
+        weighted = self.weighted_rms
+        return {
+            "rms_body_acceleration": self.rms["body_acceleration"],
+            "rms_suspension_travel": self.rms["suspension_travel"],
+            "rms_tire_load": self.rms["tire_load"],
+            "diverged": bool(self.diverged),
+            "peak_body_acceleration": self.peak["body_acceleration"],
+            "peak_suspension_travel": self.peak["suspension_travel"],
+            "peak_tire_load": self.peak["tire_load"],
+            "diverged_at": self.diverged_at,
+            "weighted_rms_body_acceleration": math.nan if weighted is None else weighted,
+            "tire_load_ratio": self.tire_load_ratio,
+            "tire_load_peak_ratio": self.tire_load_peak_ratio,
+            "dt": self.dt,
+        }
+
+    def plot(self, **kwargs):
+        """Figure of the three outputs against time (:func:`delaysusp.plotting.timeseries.plot_time_series`)."""
+        from ..plotting.timeseries import plot_time_series
+
+        fig, _ = plot_time_series([self], **kwargs)
+        return fig
 
     @property
     def t_end(self) -> float:
@@ -144,7 +234,7 @@ def _validate(tau: float, duration: float, dt: float | None) -> tuple[float, flo
     return tau, duration
 
 
-def _result(car, road, tau, duration, traj, output_series) -> SimulationResult:
+def _result(car, road, tau, duration, traj, output_series, law=None) -> SimulationResult:
     names = OUTPUT_NAMES
     rms_v = traj.rms
     static = car.static_tire_load
@@ -179,7 +269,20 @@ def _result(car, road, tau, duration, traj, output_series) -> SimulationResult:
         tire_liftoff_ratio=(
             float(np.max(signals["tire_load"])) / static if output_series and t.size else None
         ),
+        law=law,
     )
+
+
+def step_for(
+    car: QuarterCar, law: ControlLaw | None, tau: float, max_frequency: float, duration: float
+) -> float:
+    """Default RK4 step [s] of :func:`simulate` (:func:`~delaysusp.simulation.integrate.default_step`).
+
+    From the modes of the linear closed loop: the car itself, or for a law
+    the ideal linear law that bounds its modes (:meth:`ControlLaw.stiffest`).
+    """
+    dde = quarter_car_dde(car) if law is None else law.stiffest().linear_dde(car)
+    return default_step(dde, tau, max_frequency, duration)
 
 
 def simulate(
@@ -189,11 +292,12 @@ def simulate(
     duration: float,
     dt: float | None = None,
     *,
+    law: ControlLaw | None = None,
     history: Sequence[float] | None = None,
     output_series: bool = True,
     state_bound: float = DEFAULT_STATE_BOUND,
-    force_law: ForceLaw | None = None,
     method: Method = "compiled",
+    cache: dict | None = None,
 ) -> SimulationResult:
     """Simulate the delayed quarter car, eq. (1) of [1]_, over ``road`` for ``duration``.
 
@@ -208,41 +312,56 @@ def simulate(
     duration : float
         Simulated time [s], > 0.
     dt : float, optional
-        Step [s]; default from the fastest mode and ``tau``
-        (:func:`~delaysusp.simulation.integrate.default_step`).
+        Step [s]; default from the fastest mode and ``tau`` (:func:`step_for`).
+    law : ControlLaw, optional
+        A control law acting through the delayed damper in place of the car's
+        ``c_r`` (:func:`~delaysusp.model.control_laws.closed_loop`); ``None``:
+        the paper's damper ``c_r (z2' - z1')(t - tau)``.
     history : array_like of 4 floats, optional
         Constant past state ``(z1, z2, z1', z2')`` for ``t <= 0`` [m, m, m/s, m/s]; zero by default.
     output_series : bool
-        Keep the sampled signals (``False``: indices only, less memory).
+        Keep the sampled signals (``False``: indices only, less memory, no ``weighted_rms``).
     state_bound : float
         Divergence threshold on any state [m or m/s].
-    force_law : ForceLaw, optional
-        A nonlinear delayed force added to the linear model (semi-active control laws).
     method : {"compiled", "reference"}
         numba kernel (default) or the plain-numpy reference path.
+    cache : dict, optional
+        Reused across calls with the same road and duration (sweeps): keeps the
+        closed loops, steps and node grids already built.
 
     Returns
     -------
     SimulationResult
     """
     tau, duration = _validate(tau, duration, dt)
-    dde = quarter_car_dde(car)
+    cache = {} if cache is None else cache
+    key = (car, law)
+    if key not in cache:
+        cache[key] = closed_loop(car, law)
+    dde, force_law = cache[key]
     if dt is None:
-        dt = default_step(dde, tau, road.max_frequency, duration)
+        step_key = ("step", car, None if law is None else law.stiffest(), tau)
+        if step_key not in cache:
+            cache[step_key] = step_for(car, law, tau, road.max_frequency, duration)
+        dt = cache[step_key]
+    grid_key = ("grid", tau, float(dt))
+    if grid_key not in cache:
+        bps = road.breakpoints(duration)
+        cache[grid_key] = prepare_grid(road.displacement, 1, duration, dt, tau, bps)
     traj = integrate_dde(
         dde,
         tau,
         road.displacement,
         duration,
         dt,
-        breakpoints=road.breakpoints(duration),
         history=history,
         force_law=force_law,
         state_bound=state_bound,
         store=output_series,
         method=method,
+        grid=cache[grid_key],
     )
-    return _result(car, road, tau, duration, traj, output_series)
+    return _result(car, road, tau, duration, traj, output_series, law)
 
 
 @dataclass(frozen=True, eq=False)
@@ -356,30 +475,16 @@ def simulate_batch(
     for tau in tau_arr:
         _validate(tau, duration, dt)
     duration = float(duration)
-    dde_cache: dict[QuarterCar, object] = {}
-
-    def dde_of(car):
-        d = dde_cache.get(car)
-        if d is None:
-            d = dde_cache[car] = quarter_car_dde(car)
-        return d
-
     # one step per delay (the smallest default over its cars): grid and road samples are shared
     dt_of: dict[float, float] = {}
     for car, tau in zip(car_list, tau_arr, strict=True):
-        if dt is not None:
-            h = float(dt)
-        else:
-            h = default_step(dde_of(car), float(tau), road.max_frequency, duration)
+        h = (
+            float(dt)
+            if dt is not None
+            else step_for(car, None, float(tau), road.max_frequency, duration)
+        )
         dt_of[float(tau)] = min(h, dt_of.get(float(tau), math.inf))
-    bps = road.breakpoints(duration)
-    grids: dict[float, tuple] = {}
-
-    def grid_of(tau: float):
-        g = grids.get(tau)
-        if g is None:
-            g = grids[tau] = prepare_grid(road.displacement, 1, duration, dt_of[tau], tau, bps)
-        return g
+    cache: dict = {}  # shared by the threads: closed loops and node grids
 
     rms = {k: np.zeros(size) for k in OUTPUT_NAMES}
     peak = {k: np.zeros(size) for k in OUTPUT_NAMES}
@@ -390,28 +495,27 @@ def simulate_batch(
 
     def work(lo: int, hi: int) -> int:
         for i in range(lo, hi):
-            car, tau = car_list[i], float(tau_arr[i])
-            traj = integrate_dde(
-                dde_of(car),
+            tau = float(tau_arr[i])
+            r = simulate(
+                car_list[i],
                 tau,
-                road.displacement,
+                road,
                 duration,
                 dt_of[tau],
                 history=history,
                 state_bound=state_bound,
-                store=output_series,
-                grid=grid_of(tau),
+                output_series=output_series,
+                cache=cache,
             )
-            r = traj.rms
-            for k, name in enumerate(OUTPUT_NAMES):
-                rms[name][i] = r[k]
-                peak[name][i] = traj.peak[k]
-            ratio[i] = r[2] / car.static_tire_load
-            diverged[i] = traj.diverged
-            if traj.diverged:
-                diverged_at[i] = traj.diverged_at
+            for name in OUTPUT_NAMES:
+                rms[name][i] = r.rms[name]
+                peak[name][i] = r.peak[name]
+            ratio[i] = r.tire_load_ratio
+            diverged[i] = r.diverged
+            if r.diverged:
+                diverged_at[i] = r.diverged_at
             if output_series:
-                results[i] = _result(car, road, tau, duration, traj, True)
+                results[i] = r
         return hi - lo
 
     bounds = [(lo, min(lo + chunk, size)) for lo in range(0, size, chunk)]

@@ -1,6 +1,6 @@
 """Delay-aware design: the gains that ride best for a given actuator delay, within limits.
 
-For a control law of :mod:`delaysusp.simulation.laws`, a delay ``tau`` [s], a road
+For a control law of :mod:`delaysusp.model.control_laws`, a delay ``tau`` [s], a road
 and a duration, :func:`design` minimises the ISO 2631-1 W_k weighted RMS
 body acceleration ``a_w`` [m/s^2] over the law's gain (and ``alpha`` for
 the hybrid law), subject to
@@ -8,7 +8,7 @@ the hybrid law), subject to
 * suspension travel ``|z2 - z1|`` at most ``max_travel`` [m],
 * dynamic tire load over static load at most ``max_tire_load_ratio`` [-],
 * no divergence, and for ideal (linear) laws exact asymptotic stability at
-  ``tau`` (:func:`~delaysusp.simulation.laws.law_stability`); semi-active laws are
+  ``tau`` (:func:`~delaysusp.analysis.law_stability.law_stability`); semi-active laws are
   passive and cannot diverge.
 
 Both limits use the RMS (default, the paper's Tables 3-4 indices) or the peak. When a limit is
@@ -35,16 +35,17 @@ from typing import Literal
 
 import numpy as np
 
-from ..model.quarter_car import QuarterCar
-from ..model.roads import Road
-from ..simulation.laws import (
+from ..analysis.law_stability import law_stability
+from ..model.control_laws import (
     ConstantDamping,
     ControlLaw,
     HybridSkyGround,
     OnOffSkyhook,
-    law_stability,
+    paper_damper,
 )
-from .sweep import evaluate_case
+from ..model.quarter_car import QuarterCar
+from ..model.roads import Road
+from ..simulation.simulate import simulate
 
 __all__ = [
     "DesignConstraints",
@@ -53,12 +54,21 @@ __all__ = [
     "ParetoFront",
     "DelayStudy",
     "evaluate",
+    "default_gain_range",
+    "UnstableBaselineError",
     "design",
     "pareto_front",
     "comfort_vs_delay",
 ]
 
 Statistic = Literal["peak", "rms"]
+
+#: Upper end of the gain search [N*s/m] when the damper's ``c_max`` is infinite.
+UNBOUNDED_GAIN_MAX = 5000.0
+
+
+class UnstableBaselineError(ValueError):
+    """The paper setting is unstable at the delay, so it cannot supply default limits."""
 
 
 @dataclass(frozen=True)
@@ -116,7 +126,7 @@ class Evaluation:
     linear_stable : bool or None
         Exact stability at ``tau`` of the ideal law (None for switching laws).
     indices : dict
-        Every index of :data:`delaysusp.studies.sweep.INDEX_COLUMNS`.
+        Every index of :data:`delaysusp.simulation.simulate.INDEX_COLUMNS`.
     """
 
     law: ControlLaw
@@ -174,7 +184,7 @@ def evaluate(
     dt: float | None = None,
 ) -> Evaluation:
     """Simulate ``law`` at ``tau`` [s] over ``road`` and reduce to the design quantities."""
-    v = evaluate_case(car, law, tau, road, duration, dt)
+    v = simulate(car, float(tau), road, duration, dt, law=law).indices()
     stat = "peak" if statistic == "peak" else "rms"
     travel = v[f"{stat}_suspension_travel"]
     ratio = v["tire_load_peak_ratio"] if stat == "peak" else v["tire_load_ratio"]
@@ -298,6 +308,18 @@ def _optimise(
     return best, evals
 
 
+def default_gain_range(law: ControlLaw) -> tuple[float, float]:
+    """Gain search interval of :func:`design` [N*s/m].
+
+    ``[c_min, c_max]`` for the constant law, ``[0, 2 c_max]`` for the others
+    (``[c_min, 2 c_max]`` for on-off skyhook, whose gain ``c_max`` cannot go
+    below ``c_min``); :data:`UNBOUNDED_GAIN_MAX` stands in for an infinite ``c_max``.
+    """
+    cmax = law.c_max if math.isfinite(law.c_max) else UNBOUNDED_GAIN_MAX
+    low = law.c_min if isinstance(law, (ConstantDamping, OnOffSkyhook)) else 0.0
+    return (low, cmax) if isinstance(law, ConstantDamping) else (low, 2.0 * cmax)
+
+
 def design(
     car: QuarterCar,
     law: ControlLaw,
@@ -327,8 +349,7 @@ def design(
     constraints : DesignConstraints, optional
         Limits (default: the paper setting's travel and tire load).
     gain_range : (float, float), optional
-        Gain search interval [N*s/m] (default ``[c_min, c_max]`` for the constant
-        law, ``[0, 2 c_max]`` otherwise; ``[0, 5000]`` if ``c_max`` is infinite).
+        Gain search interval [N*s/m] (default :func:`default_gain_range`).
     alphas : sequence of float, optional
         ``alpha`` grid for the hybrid law (default 0, 0.1, ..., 1).
     grid : int
@@ -343,7 +364,7 @@ def design(
     constraints = constraints or DesignConstraints()
     workers = int(workers or os.cpu_count() or 1)
     stat = constraints.statistic
-    paper_law = ConstantDamping(cr=car.adjustable_damping)
+    paper_law = paper_damper(car)
     paper = evaluate(car, paper_law, tau, road, duration, statistic=stat)
     notes = []
     max_travel = constraints.max_travel if constraints.max_travel is not None else paper.travel
@@ -355,19 +376,16 @@ def design(
     if (constraints.max_travel is None or constraints.max_tire_load_ratio is None) and (
         not paper.stable_enough()
     ):
-        raise ValueError(
+        raise UnstableBaselineError(
             "the paper setting is unstable at this delay, so its travel and tire load are "
-            "no limits; give --max-travel and --max-tire-load-ratio"
+            "no limits; give max_travel and max_tire_load_ratio"
         )
     if not paper.feasible(max_travel, max_ratio):
         notes.append(
             "the paper's setting itself violates the limits (or is unstable) at this delay"
         )
-    cmax = law.c_max if math.isfinite(law.c_max) else 5000.0
     if gain_range is None:
-        # on-off skyhook: the gain is c_max, which cannot go below c_min
-        low = law.c_min if isinstance(law, (ConstantDamping, OnOffSkyhook)) else 0.0
-        gain_range = (low, cmax) if isinstance(law, ConstantDamping) else (low, 2.0 * cmax)
+        gain_range = default_gain_range(law)
     lo, hi = (float(v) for v in gain_range)
     if not (0 <= lo < hi and math.isfinite(hi)):
         raise ValueError(f"gain_range must satisfy 0 <= lo < hi < inf, got {gain_range!r}")
@@ -511,7 +529,7 @@ def pareto_front(
         if law.linear_law
         else []
     )
-    paper = evaluate(car, ConstantDamping(cr=car.adjustable_damping), tau, road, duration)
+    paper = evaluate(car, paper_damper(car), tau, road, duration)
     return ParetoFront(
         semiactive=evs_semi,
         ideal=evs_ideal,

@@ -2,12 +2,12 @@
 
 A :class:`SweepSpec` is two :class:`~delaysusp.model.axes.Axis` (``tau``, a
 :class:`~delaysusp.model.quarter_car.QuarterCar` field, or a control-law parameter of
-:mod:`delaysusp.simulation.laws`: ``gain``, ``csky``, ``cgnd``, ``alpha``, ``cmin``,
+:mod:`delaysusp.model.control_laws`: ``gain``, ``csky``, ``cgnd``, ``alpha``, ``cmin``,
 ``cmax``; ``cr`` is the constant law's gain), a car, a control law, a road
 and a duration. Every grid point is one simulation
-(:func:`evaluate_case`, the same computation as
-:func:`~delaysusp.simulation.laws.simulate_law` with its default step), reduced to
-the indices of :data:`INDEX_COLUMNS`.
+(:func:`evaluate_case`: :func:`~delaysusp.simulation.simulate.simulate` with
+the law, at its default step), reduced to the indices of :data:`INDEX_COLUMNS`.
+The CSV rows, the sidecar and resume are :mod:`delaysusp.studies.sweep_io`.
 
 Executors
 ---------
@@ -32,36 +32,28 @@ against the spec, and computes only the rest: no duplicates, no recomputation.
 
 from __future__ import annotations
 
-import json
 import math
 import os
-import sys
 import time
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from types import SimpleNamespace
 from typing import Literal
 
 import numpy as np
 
-from .._util.fileio import atomic_write_text
+from .._util.progress import ProgressCallback
 from ..model.axes import CONTROL_PARAMETER_UNITS, Axis
-from ..model.quarter_car import QuarterCar, quarter_car_dde
+from ..model.control_laws import ConstantDamping, ControlLaw
+from ..model.quarter_car import QuarterCar
 from ..model.roads import Road
-from ..signals.comfort import weighted_rms_fast
-from ..simulation.integrate import (
-    DEFAULT_STATE_BOUND,
-    MAX_STATE_BOUND,
-    default_step,
-    integrate_dde,
-    prepare_grid,
-)
-from ..simulation.laws import ConstantDamping, ControlLaw, force_vector
+from ..simulation.integrate import DEFAULT_STATE_BOUND, MAX_STATE_BOUND
+from ..simulation.simulate import INDEX_COLUMNS, INDEX_UNITS, simulate
+from .sweep_io import format_row, open_rows, read_rows
 
 __all__ = [
     "INDEX_COLUMNS",
-    "COLUMN_UNITS",
+    "INDEX_UNITS",
     "SweepSpec",
     "SweepResult",
     "evaluate_case",
@@ -72,38 +64,6 @@ __all__ = [
 ]
 
 Executor = Literal["local", "dask"]
-
-#: Columns after the two axis columns, in order.
-INDEX_COLUMNS = (
-    "rms_body_acceleration",
-    "rms_suspension_travel",
-    "rms_tire_load",
-    "diverged",
-    "peak_body_acceleration",
-    "peak_suspension_travel",
-    "peak_tire_load",
-    "diverged_at",
-    "weighted_rms_body_acceleration",
-    "tire_load_ratio",
-    "tire_load_peak_ratio",
-    "dt",
-)
-#: Units of the index columns (also written to the ``.meta.json`` sidecar).
-COLUMN_UNITS = {
-    "rms_body_acceleration": "m/s^2",
-    "rms_suspension_travel": "m",
-    "rms_tire_load": "N",
-    "diverged": "0/1",
-    "peak_body_acceleration": "m/s^2",
-    "peak_suspension_travel": "m",
-    "peak_tire_load": "N",
-    "diverged_at": "s (empty: did not diverge)",
-    "weighted_rms_body_acceleration": "m/s^2 (ISO 2631-1 W_k)",
-    "tire_load_ratio": "1 (RMS dynamic / static load)",
-    "tire_load_peak_ratio": "1 (peak dynamic / static load)",
-    "dt": "s",
-}
-_FSYNC_INTERVAL = 1.0  # [s]
 
 
 # ---------------------------------------------------------------------------
@@ -119,14 +79,18 @@ def evaluate_case(
     dt: float | None = None,
     *,
     state_bound: float = DEFAULT_STATE_BOUND,
-    grids: dict | None = None,
+    cache: dict | None = None,
 ) -> dict[str, float]:
-    """Simulate one case and return the values of :data:`INDEX_COLUMNS`.
+    """Simulate one grid point and return the values of :data:`INDEX_COLUMNS`.
+
+    :func:`~delaysusp.simulation.simulate.simulate` with ``law`` in place of
+    the car's delayed damper, reduced by
+    :meth:`~delaysusp.simulation.simulate.SimulationResult.indices`.
 
     Parameters
     ----------
     car : QuarterCar
-        Parameters [SI]; its ``c_r`` is replaced by ``law``.
+        Parameters [SI]; the law acts in place of its ``c_r``.
     law : ControlLaw
         Law through the delayed damper.
     tau : float
@@ -135,59 +99,16 @@ def evaluate_case(
     duration : float
         [s].
     dt : float, optional
-        Step [s] (default :func:`~delaysusp.simulation.laws.law_step`, as ``simulate_law``).
+        Step [s] (default :func:`~delaysusp.simulation.simulate.step_for`).
     state_bound : float
         Divergence threshold [m, m/s].
-    grids : dict, optional
-        Cache of node grids keyed by ``(tau, dt)`` (reused within a chunk).
+    cache : dict, optional
+        Closed loops and node grids reused within a chunk (see ``simulate``).
     """
-    tau = float(tau)
-    cache = grids if grids is not None else {}
-    base = cache.get(("dde", car))
-    if base is None:
-        base = cache[("dde", car)] = quarter_car_dde(car.with_adjustable_damping(0.0))
-    if dt is not None:
-        h = float(dt)
-    else:  # law_step without building LinearDDE objects (same matrices, same step)
-        stiff = law.stiffest()
-        modes = SimpleNamespace(A=base.A, B=np.outer(force_vector(car), stiff.demand_gains()))
-        h = default_step(modes, tau, road.max_frequency, duration)
-    key = (tau, h)
-    grid = grids.get(key) if grids is not None else None
-    if grid is None:
-        grid = prepare_grid(road.displacement, 1, duration, h, tau, road.breakpoints(duration))
-        if grids is not None:
-            grids[key] = grid
-    traj = integrate_dde(
-        base,
-        tau,
-        road.displacement,
-        duration,
-        h,
-        force_law=law.force_law(car),
-        state_bound=state_bound,
-        store=True,
-        grid=grid,
+    result = simulate(
+        car, float(tau), road, duration, dt, law=law, state_bound=state_bound, cache=cache
     )
-    rms, peak = traj.rms, traj.peak
-    idx = traj.uniform[traj.uniform <= traj.steps]
-    acc = traj.y[idx, 0]
-    weighted = weighted_rms_fast(acc, traj.h) if acc.size >= 2 else math.nan
-    static = car.static_tire_load
-    return {
-        "rms_body_acceleration": float(rms[0]),
-        "rms_suspension_travel": float(rms[1]),
-        "rms_tire_load": float(rms[2]),
-        "diverged": bool(traj.diverged),
-        "peak_body_acceleration": float(peak[0]),
-        "peak_suspension_travel": float(peak[1]),
-        "peak_tire_load": float(peak[2]),
-        "diverged_at": traj.diverged_at,
-        "weighted_rms_body_acceleration": weighted,
-        "tire_load_ratio": float(rms[2]) / static,
-        "tire_load_peak_ratio": float(peak[2]) / static,
-        "dt": traj.h,
-    }
+    return result.indices()
 
 
 # ---------------------------------------------------------------------------
@@ -226,7 +147,7 @@ class SweepSpec:
     tau : float
         Delay [s] when neither axis is ``tau``.
     dt : float, optional
-        Fixed step [s]; default per point (:func:`~delaysusp.simulation.laws.law_step`).
+        Fixed step [s]; default per point (:func:`~delaysusp.simulation.simulate.step_for`).
     state_bound : float
         Divergence threshold [m, m/s].
     """
@@ -302,121 +223,22 @@ class SweepSpec:
             "dt_s": self.dt,
             "state_bound": self.state_bound,
             "columns": self.columns,
-            "units": COLUMN_UNITS,
+            "units": INDEX_UNITS,
         }
 
 
 def run_chunk(spec: SweepSpec, ks: Sequence[int]) -> list[tuple[int, dict[str, float]]]:
     """Evaluate the points ``ks`` of ``spec`` (the task of both executors)."""
-    grids: dict = {}
+    cache: dict = {}
     out = []
     for k in ks:
         car, law, tau = spec.case(k)
-        out.append(
-            (
-                int(k),
-                evaluate_case(
-                    car,
-                    law,
-                    tau,
-                    spec.road,
-                    spec.duration,
-                    spec.dt,
-                    state_bound=spec.state_bound,
-                    grids=grids,
-                ),
-            )
-        )
+        values = evaluate_case(
+            car, law, tau, spec.road, spec.duration, spec.dt, state_bound=spec.state_bound,
+            cache=cache,
+        )  # fmt: skip
+        out.append((int(k), values))
     return out
-
-
-# ---------------------------------------------------------------------------
-# CSV rows
-
-
-def _fmt(value) -> str:
-    if value is None:
-        return ""
-    if isinstance(value, (bool, np.bool_)):
-        return "1" if value else "0"
-    return repr(float(value))
-
-
-def _row(spec: SweepSpec, k: int, values: dict) -> str:
-    xv, yv = spec.point(k)
-    return ",".join([repr(xv), repr(yv), *(_fmt(values[c]) for c in INDEX_COLUMNS)]) + "\n"
-
-
-def _parse(fields_: list[str]) -> dict:
-    out: dict = {}
-    for name, text in zip(INDEX_COLUMNS, fields_, strict=True):
-        if name == "diverged":
-            out[name] = text == "1"
-        elif name == "diverged_at":
-            out[name] = float(text) if text else None
-        else:
-            out[name] = float(text)
-    return out
-
-
-def _meta_path(path: Path) -> Path:
-    return path.with_name(path.name + ".meta.json")
-
-
-def _read_rows(path: Path, spec: SweepSpec, *, repair: bool) -> dict[int, dict]:
-    """Finished rows of a sweep CSV keyed by point index; drop a torn last line if ``repair``."""
-    data = path.read_bytes()
-    if data and not data.endswith(b"\n"):
-        cut = data.rfind(b"\n") + 1
-        if repair:
-            os.truncate(path, cut)
-        data = data[:cut]
-    lines = data.decode("utf-8").splitlines()
-    header = spec.columns
-    if not lines:
-        return {}
-    if lines[0].split(",") != header:
-        raise ValueError(
-            f"{path}: header {lines[0]!r} does not match this sweep ({','.join(header)})"
-        )
-    index = {spec.point(k): k for k in range(spec.size)}
-    rows: dict[int, dict] = {}
-    for n, line in enumerate(lines[1:], start=2):
-        parts = line.split(",")
-        if len(parts) != len(header):
-            raise ValueError(f"{path}:{n}: expected {len(header)} fields, got {len(parts)}")
-        key = (float(parts[0]), float(parts[1]))
-        k = index.get(key)
-        if k is None:
-            raise ValueError(f"{path}:{n}: point {key} is not on this sweep's grid")
-        rows.setdefault(k, _parse(parts[2:]))
-    return rows
-
-
-class _RowWriter:
-    """Append complete lines with one ``os.write`` each; fsync at most every second."""
-
-    def __init__(self, path: Path, header: str | None) -> None:
-        flags = os.O_WRONLY | os.O_APPEND | os.O_CREAT
-        self.fd = os.open(path, flags, 0o644)
-        self.last_sync = time.monotonic()
-        if header is not None:
-            self.write(header)
-            os.fsync(self.fd)
-
-    def write(self, line: str) -> None:
-        data = line.encode("utf-8")
-        written = os.write(self.fd, data)
-        if written != len(data):  # regular files do not short-write short lines; be safe
-            raise OSError(f"short write ({written} of {len(data)} bytes)")
-        now = time.monotonic()
-        if now - self.last_sync >= _FSYNC_INTERVAL:
-            os.fsync(self.fd)
-            self.last_sync = now
-
-    def close(self) -> None:
-        os.fsync(self.fd)
-        os.close(self.fd)
 
 
 # ---------------------------------------------------------------------------
@@ -494,7 +316,7 @@ def _to_arrays(spec: SweepSpec, rows: dict[int, dict]) -> dict[str, np.ndarray]:
 def read_sweep(path: str | Path, spec: SweepSpec) -> SweepResult:
     """Read a sweep CSV written by :func:`run_sweep` onto ``spec``'s grid (no repair)."""
     path = Path(path)
-    rows = _read_rows(path, spec, repair=False)
+    rows = read_rows(path, spec, repair=False)
     return SweepResult(spec, _to_arrays(spec, rows), 0, len(rows), 0.0, path=str(path))
 
 
@@ -561,7 +383,7 @@ def run_sweep(
     chunk: int | None = None,
     resume: bool = False,
     overwrite: bool = False,
-    quiet: bool = True,
+    progress: ProgressCallback | None = None,
     on_rows: Callable[[int], None] | None = None,
 ) -> SweepResult:
     """Run every (remaining) grid point of ``spec``, appending rows to ``out`` as they finish.
@@ -583,8 +405,8 @@ def run_sweep(
         Continue ``out``: keep its finished points, compute the rest.
     overwrite : bool
         Start ``out`` afresh if it exists.
-    quiet : bool
-        No progress bar (stderr, with ETA).
+    progress : callable, optional
+        ``progress(done, total)`` as points finish (``done`` counts resumed points).
     on_rows : callable, optional
         Called with the number of rows written so far after each chunk (tests, GUIs).
 
@@ -623,7 +445,7 @@ def run_sweep(
             chunk=chunk,
             resume=resume,
             overwrite=overwrite,
-            quiet=quiet,
+            progress=progress,
             on_rows=on_rows,
             t0=t0,
         )
@@ -635,58 +457,20 @@ def run_sweep(
 
 
 def _run_sweep(
-    spec, *, path, executor, nworkers, client, chunk, resume, overwrite, quiet, on_rows, t0
+    spec, *, path, executor, nworkers, client, chunk, resume, overwrite, progress, on_rows, t0
 ) -> SweepResult:
     done: dict[int, dict] = {}
     writer = None
     notes: list[str] = []
-    meta = spec.to_dict()
     if path is not None:
-        exists = path.exists() and path.stat().st_size > 0
-        if exists and not (resume or overwrite):
-            raise FileExistsError(
-                f"{path} exists; use resume to continue it or overwrite to start again"
-            )
-        if resume and exists:
-            mp = _meta_path(path)
-            if mp.exists():
-                saved = json.loads(mp.read_text(encoding="utf-8"))
-                if saved != json.loads(json.dumps(meta)):
-                    diff = sorted(
-                        k for k in meta if saved.get(k) != json.loads(json.dumps(meta[k]))
-                    )
-                    raise ValueError(
-                        f"{path} belongs to another sweep (differs in: {', '.join(diff)})"
-                    )
-            else:
-                notes.append(f"no {mp.name}: only the header and grid were checked")
-            done = _read_rows(path, spec, repair=True)
-            header = None if path.read_bytes() else ",".join(spec.columns) + "\n"
-        else:
-            path.parent.mkdir(parents=True, exist_ok=True)
-            if path.exists():
-                os.truncate(path, 0)
-            header = ",".join(spec.columns) + "\n"
-        atomic_write_text(_meta_path(path), json.dumps(meta, indent=2) + "\n")
-        writer = _RowWriter(path, header)
+        done, writer, notes = open_rows(path, spec, resume=resume, overwrite=overwrite)
     pending = [k for k in range(spec.size) if k not in done]
     if chunk is None:
         chunk = max(1, min(64, math.ceil(len(pending) / (8 * nworkers)))) if pending else 1
     chunks = _chunks(pending, int(chunk))
     rows = dict(done)
-    bar = None
-    if not quiet:
-        from tqdm import tqdm
-
-        bar = tqdm(
-            total=spec.size,
-            initial=len(done),
-            desc="sweep",
-            unit="sim",
-            file=sys.stderr,
-            dynamic_ncols=True,
-            leave=False,
-        )
+    if progress is not None:
+        progress(len(done), spec.size)
     try:
         if pending:
             stream = (
@@ -697,15 +481,13 @@ def _run_sweep(
             for result in stream:
                 for k, values in result:
                     if writer is not None:
-                        writer.write(_row(spec, k, values))
+                        writer.write(format_row(spec, k, values))
                     rows[k] = values
-                if bar is not None:
-                    bar.update(len(result))
+                if progress is not None:
+                    progress(len(rows), spec.size)
                 if on_rows is not None:
                     on_rows(len(rows))
     finally:
-        if bar is not None:
-            bar.close()
         if writer is not None:
             writer.close()
     return SweepResult(

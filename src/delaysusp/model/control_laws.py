@@ -30,13 +30,14 @@ Two dampers realise a demand:
   ``F = clip(F*, c_min v, c_max v)`` (``F = c_min v`` when the demand has the
   wrong sign). Then ``F v >= c_min v^2 >= 0``: the damper never does positive
   work, and the system is nonlinear (simulated with the same integrator,
-  kernel laws 3 and 4 of :mod:`delaysusp.simulation._kernel`).
+  kernel laws ``ForceLawKind.PASSIVE`` and ``ONOFF``).
 * ``semiactive=False``: the ideal delayed force ``F = F*`` -- the paper's
   model. Linear laws then are a :class:`~delaysusp.model.quarter_car.LinearDDE` with
   ``B = b_force g_d^T``, whose characteristic function is again
   ``P(s) + g Q1(s) exp(-s tau)`` with ``P = det(sI - A)`` independent of the
-  gain ``g``; :func:`law_stability` and :func:`law_stability_chart` apply the
-  exact analysis of :mod:`delaysusp.analysis.stability` to it.
+  gain ``g``; :func:`~delaysusp.analysis.law_stability.law_stability` and
+  :func:`~delaysusp.analysis.law_stability.law_stability_chart` apply the exact
+  analysis of :mod:`delaysusp.analysis.stability` to it.
 
 The passive system cannot diverge: with the road flat, the energy
 ``E = m2 z2'^2/2 + m1 z1'^2/2 + k2 (z2 - z1)^2/2 + k1 (z1 - q)^2/2`` [J] obeys
@@ -58,22 +59,14 @@ References
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
 from dataclasses import dataclass, field, fields, replace
 from typing import ClassVar, Literal
 
 import numpy as np
 
-from ..analysis.quasipoly import QuasiPolynomial, quasi_polynomial_from_dde
-from ..analysis.stability import (
-    GainInterval,
-    StabilityAnalysis,
-    analyze_delay_stability,
-    delay_independent_gain_intervals,
-)
-from ..model.dde import LinearDDE
-from ..model.quarter_car import QuarterCar, quarter_car_dde
-from .integrate import ForceLaw, default_step
+from .dde import LinearDDE
+from .force_law import ForceLaw, ForceLawKind
+from .quarter_car import QuarterCar, quarter_car_dde
 
 __all__ = [
     "ControlLaw",
@@ -88,12 +81,8 @@ __all__ = [
     "force_vector",
     "relative_velocity_vector",
     "damper_force",
-    "law_stability",
-    "LawStability",
-    "law_stability_chart",
-    "LawStabilityChart",
-    "simulate_law",
-    "law_step",
+    "closed_loop",
+    "paper_damper",
 ]
 
 LawName = Literal["constant", "skyhook", "onoff-skyhook", "groundhook", "hybrid"]
@@ -236,15 +225,15 @@ class ControlLaw:
     def force_law(self, car: QuarterCar) -> ForceLaw:
         """The delayed force for :func:`~delaysusp.simulation.integrate.integrate_dde` on the car with ``c_r = 0``.
 
-        Ideal linear laws give kernel law 1 with infinite bounds (equal to
-        :meth:`linear_dde`); semi-active ones kernel law 3 (passive band).
+        Ideal linear laws give ``ForceLawKind.CLIPPED_LINEAR`` with infinite bounds (equal to
+        :meth:`linear_dde`); semi-active ones ``ForceLawKind.PASSIVE`` (passive band).
         """
         bf, df = force_vector(car), _output_force_vector(car)
         gd = self.demand_gains()
         if not self.semiactive:
             params = np.r_[-np.inf, np.inf, gd, np.zeros(4)]
-            return ForceLaw("clipped_linear", params, bf, df)
-        return ForceLaw("passive", np.r_[self.c_min, self.c_max, gd, _R], bf, df)
+            return ForceLaw(ForceLawKind.CLIPPED_LINEAR, params, bf, df)
+        return ForceLaw(ForceLawKind.PASSIVE, np.r_[self.c_min, self.c_max, gd, _R], bf, df)
 
     def stiffest(self) -> ControlLaw:
         """An ideal linear law whose modes bound this law's (for the default step)."""
@@ -389,7 +378,7 @@ class OnOffSkyhook(ControlLaw):
     def force_law(self, car: QuarterCar) -> ForceLaw:
         s = np.array([0.0, 0.0, 0.0, 1.0])  # switching signal z2'
         params = np.r_[self.c_min, self.c_max, s, _R]
-        return ForceLaw("onoff", params, force_vector(car), _output_force_vector(car))
+        return ForceLaw(ForceLawKind.ONOFF, params, force_vector(car), _output_force_vector(car))
 
     def stiffest(self) -> ControlLaw:
         return ConstantDamping(cr=self.c_max)
@@ -519,167 +508,27 @@ def make_law(
     return law.with_gain(gain) if gain is not None else law
 
 
-# ---------------------------------------------------------------------------
-# exact stability of the linear laws
+def paper_damper(car: QuarterCar) -> ConstantDamping:
+    """The car's own delayed damper as a law: ``c_r (z2' - z1')(t - tau)``, ideal (eq. 1 of [1]_)."""
+    return ConstantDamping(cr=car.adjustable_damping)
 
 
-@dataclass
-class LawStability:
-    """Exact delay stability of an ideal linear law (:func:`law_stability`).
+def closed_loop(car: QuarterCar, law: ControlLaw | None) -> tuple[LinearDDE, ForceLaw | None]:
+    """The system that is integrated: the car's linear part and the delayed force of ``law``.
 
-    Attributes
-    ----------
-    law : ControlLaw
-        The law analysed (ideal form).
-    analysis : StabilityAnalysis
-        Crossings, switches, all stable delay windows, critical delay (eq. 21-30 of [1]_).
-    delay_independent_gain : list of GainInterval
-        Gains ``g`` [N*s/m] (``Q = g Q1``, other parameters fixed) stable for every delay.
-    quasi_polynomial : QuasiPolynomial
-    """
-
-    law: ControlLaw
-    analysis: StabilityAnalysis
-    delay_independent_gain: list[GainInterval]
-    quasi_polynomial: QuasiPolynomial
-
-    def to_dict(self) -> dict:
-        out = {"law": self.law.to_dict()}
-        out.update(self.analysis.to_dict())
-        out["delay_independent_gain"] = [iv.to_list() for iv in self.delay_independent_gain]
-        out["delay_independent_gain_detail"] = [iv.to_dict() for iv in self.delay_independent_gain]
-        out["quasi_polynomial"] = self.quasi_polynomial.to_dict()
-        return out
-
-
-def _unit_qp(car: QuarterCar, law: ControlLaw) -> QuasiPolynomial:
-    return quasi_polynomial_from_dde(law.ideal().with_gain(1.0).linear_dde(car))
-
-
-def law_stability(car: QuarterCar, law: ControlLaw, tau_max: float = 0.5) -> LawStability:
-    """Every stability switch and window in ``[0, tau_max]`` [s] of the ideal ``law`` on ``car``.
-
-    The closed loop ``x' = A x + b_force g_d^T x(t - tau)`` has the
-    characteristic function ``det(sI - A) + g Q1(s) exp(-s tau)`` (rank-1 delayed
-    matrix): the paper's analysis (eq. 8-30 of [1]_) applies unchanged with the
-    law's gain ``g`` in place of ``c_r``.
-    """
-    ideal = law.ideal()
-    unit = _unit_qp(car, ideal)
-    qp = QuasiPolynomial(unit.p, ideal.gain * unit.q)
-    analysis = analyze_delay_stability(qp, tau_max)
-    gains = delay_independent_gain_intervals(unit.p, unit.q)
-    analysis.delay_independent_gain = gains
-    analysis.gain_name = "gain"
-    return LawStability(ideal, analysis, gains, qp)
-
-
-@dataclass
-class LawStabilityChart:
-    """Right-half-plane root counts of an ideal law over a (gain, tau) grid.
-
-    Attributes
-    ----------
-    law : ControlLaw
-    gains : ndarray, shape (G,)
-        [N*s/m].
-    taus : ndarray, shape (T,)
-        [s].
-    unstable_roots : ndarray of int, shape (G, T)
-    critical_delay : ndarray, shape (G,)
-        First delay of instability [s] (NaN: none up to ``taus[-1]``; 0: unstable at tau = 0).
-    delay_independent_gain : list of GainInterval
-    """
-
-    law: ControlLaw
-    gains: np.ndarray
-    taus: np.ndarray
-    unstable_roots: np.ndarray
-    critical_delay: np.ndarray
-    delay_independent_gain: list[GainInterval]
-
-    @property
-    def stable(self) -> np.ndarray:
-        """Boolean (G, T) map of asymptotic stability."""
-        return self.unstable_roots == 0
-
-    def to_dict(self) -> dict:
-        return {
-            "law": self.law.to_dict(),
-            "gains": self.gains.tolist(),
-            "taus": self.taus.tolist(),
-            "unstable_roots": self.unstable_roots.tolist(),
-            "critical_delay": [None if np.isnan(v) else float(v) for v in self.critical_delay],
-            "delay_independent_gain": [iv.to_list() for iv in self.delay_independent_gain],
-        }
-
-    def to_csv(self) -> str:
-        """Rows ``gain,tau,unstable_roots``."""
-        lines = ["gain,tau_s,unstable_roots"]
-        for i, g in enumerate(self.gains):
-            for j, t in enumerate(self.taus):
-                lines.append(f"{g!r},{t!r},{int(self.unstable_roots[i, j])}")
-        return "\n".join(lines) + "\n"
-
-
-def law_stability_chart(
-    car: QuarterCar, law: ControlLaw, gains: Sequence[float], taus: Sequence[float]
-) -> LawStabilityChart:
-    """Exact stability map of the ideal ``law`` over gains [N*s/m] x delays [s].
-
-    ``P`` does not depend on the gain and ``Q = g Q1``, so each gain costs one
-    crossing analysis (polynomial roots); counts at every delay follow from
-    its switches.
-    """
-    g = np.asarray(gains, dtype=float).ravel()
-    t = np.asarray(taus, dtype=float).ravel()
-    if g.size == 0 or t.size == 0 or np.any(g < 0) or np.any(t < 0):
-        raise ValueError("gains and taus must be non-empty and >= 0")
-    ideal = law.ideal()
-    unit = _unit_qp(car, ideal)
-    tau_max = max(float(t.max()), 1e-9)
-    counts = np.zeros((g.size, t.size), dtype=int)
-    crit = np.full(g.size, np.nan)
-    for i, gi in enumerate(g):
-        a = analyze_delay_stability(QuasiPolynomial(unit.p, gi * unit.q), tau_max)
-        counts[i] = [a.unstable_roots_at(float(tj)) for tj in t]
-        if a.critical_delay is not None:
-            crit[i] = a.critical_delay
-    return LawStabilityChart(
-        ideal, g, t, counts, crit, delay_independent_gain_intervals(unit.p, unit.q)
-    )
-
-
-# ---------------------------------------------------------------------------
-# simulation
-
-
-def law_step(car: QuarterCar, law: ControlLaw, tau: float, max_frequency: float, duration: float):
-    """Default RK4 step [s] for ``law``: from the modes of its stiffest linear bound."""
-    return default_step(law.stiffest().linear_dde(car), tau, max_frequency, duration)
-
-
-def simulate_law(
-    car: QuarterCar,
-    law: ControlLaw,
-    tau: float,
-    road,
-    duration: float,
-    dt: float | None = None,
-    **kwargs,
-):
-    """Simulate the quarter car with ``law`` acting through the delayed damper.
-
-    The car's own ``c_r`` is replaced by the law. Keyword arguments go to
-    :func:`~delaysusp.simulation.simulate.simulate` (``output_series``, ``state_bound``, ...).
+    The delayed damper has one owner at a time. With ``law=None`` it is the
+    car's ``adjustable_damping`` ``c_r``, and the closed loop is the linear
+    :func:`~delaysusp.model.quarter_car.quarter_car_dde` (no force law). With a
+    law, the law *is* the delayed damper: it replaces ``c_r`` (the car's value
+    is not used), the linear part is the car without its delayed damper and the
+    law enters as a :class:`~delaysusp.model.force_law.ForceLaw`. This is the
+    only place where the car's ``c_r`` is set aside.
 
     Returns
     -------
-    SimulationResult
+    dde : LinearDDE
+    force_law : ForceLaw or None
     """
-    from .simulate import simulate
-
-    if dt is None:
-        dt = law_step(car, law, float(tau), road.max_frequency, float(duration))
-    base = car.with_adjustable_damping(0.0)
-    return simulate(base, tau, road, duration, dt, force_law=law.force_law(car), **kwargs)
+    if law is None:
+        return quarter_car_dde(car), None
+    return quarter_car_dde(car.with_adjustable_damping(0.0)), law.force_law(car)

@@ -1,0 +1,160 @@
+"""Exact delay stability of the control laws acting through the delayed damper.
+
+An ideal (unclipped) linear law of :mod:`delaysusp.model.control_laws` closes
+the loop ``x' = A x + b_force g_d^T x(t - tau)``: a rank-one delayed matrix, so
+the characteristic function is ``det(sI - A) + g Q1(s) exp(-s tau)`` with
+``P = det(sI - A)`` independent of the law's gain ``g``. The paper's analysis
+(eq. 8-30 of [1]_, :mod:`delaysusp.analysis.stability`) applies unchanged with
+``g`` in place of ``c_r``.
+
+References
+----------
+.. [1] Wang C., Luo X., Zhang Y. "Time-Frequency Stability Analysis of
+   Semi-Active Suspension System". Automotive Engineer 2023(8): 21-29.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..model.control_laws import ControlLaw
+from ..model.quarter_car import QuarterCar
+from .quasipoly import QuasiPolynomial, quasi_polynomial_from_dde
+from .stability import (
+    GainInterval,
+    StabilityAnalysis,
+    analyze_delay_stability,
+    delay_independent_gain_intervals,
+)
+
+__all__ = ["LawStability", "law_stability", "LawStabilityChart", "law_stability_chart"]
+
+
+@dataclass
+class LawStability:
+    """Exact delay stability of an ideal linear law (:func:`law_stability`).
+
+    Attributes
+    ----------
+    law : ControlLaw
+        The law analysed (ideal form).
+    analysis : StabilityAnalysis
+        Crossings, switches, all stable delay windows, critical delay (eq. 21-30 of [1]_).
+    delay_independent_gain : list of GainInterval
+        Gains ``g`` [N*s/m] (``Q = g Q1``, other parameters fixed) stable for every delay.
+    quasi_polynomial : QuasiPolynomial
+    """
+
+    law: ControlLaw
+    analysis: StabilityAnalysis
+    delay_independent_gain: list[GainInterval]
+    quasi_polynomial: QuasiPolynomial
+
+    def to_dict(self) -> dict:
+        out = {"law": self.law.to_dict()}
+        out.update(self.analysis.to_dict())
+        out["delay_independent_gain"] = [iv.to_list() for iv in self.delay_independent_gain]
+        out["delay_independent_gain_detail"] = [iv.to_dict() for iv in self.delay_independent_gain]
+        out["quasi_polynomial"] = self.quasi_polynomial.to_dict()
+        return out
+
+
+def _unit_qp(car: QuarterCar, law: ControlLaw) -> QuasiPolynomial:
+    return quasi_polynomial_from_dde(law.ideal().with_gain(1.0).linear_dde(car))
+
+
+def law_stability(car: QuarterCar, law: ControlLaw, tau_max: float = 0.5) -> LawStability:
+    """Every stability switch and window in ``[0, tau_max]`` [s] of the ideal ``law`` on ``car``.
+
+    The closed loop ``x' = A x + b_force g_d^T x(t - tau)`` has the
+    characteristic function ``det(sI - A) + g Q1(s) exp(-s tau)`` (rank-1 delayed
+    matrix): the paper's analysis (eq. 8-30 of [1]_) applies unchanged with the
+    law's gain ``g`` in place of ``c_r``.
+    """
+    ideal = law.ideal()
+    unit = _unit_qp(car, ideal)
+    qp = QuasiPolynomial(unit.p, ideal.gain * unit.q)
+    analysis = analyze_delay_stability(qp, tau_max)
+    gains = delay_independent_gain_intervals(unit.p, unit.q)
+    analysis.delay_independent_gain = gains
+    analysis.gain_name = "gain"
+    return LawStability(ideal, analysis, gains, qp)
+
+
+@dataclass
+class LawStabilityChart:
+    """Right-half-plane root counts of an ideal law over a (gain, tau) grid.
+
+    Attributes
+    ----------
+    law : ControlLaw
+    gains : ndarray, shape (G,)
+        [N*s/m].
+    taus : ndarray, shape (T,)
+        [s].
+    unstable_roots : ndarray of int, shape (G, T)
+    critical_delay : ndarray, shape (G,)
+        First delay of instability [s] (NaN: none up to ``taus[-1]``; 0: unstable at tau = 0).
+    delay_independent_gain : list of GainInterval
+    """
+
+    law: ControlLaw
+    gains: np.ndarray
+    taus: np.ndarray
+    unstable_roots: np.ndarray
+    critical_delay: np.ndarray
+    delay_independent_gain: list[GainInterval]
+
+    @property
+    def stable(self) -> np.ndarray:
+        """Boolean (G, T) map of asymptotic stability."""
+        return self.unstable_roots == 0
+
+    def to_dict(self) -> dict:
+        return {
+            "law": self.law.to_dict(),
+            "gains": self.gains.tolist(),
+            "taus": self.taus.tolist(),
+            "unstable_roots": self.unstable_roots.tolist(),
+            "critical_delay": [None if np.isnan(v) else float(v) for v in self.critical_delay],
+            "delay_independent_gain": [iv.to_list() for iv in self.delay_independent_gain],
+        }
+
+    def to_csv(self) -> str:
+        """Rows ``gain,tau,unstable_roots``."""
+        lines = ["gain,tau_s,unstable_roots"]
+        for i, g in enumerate(self.gains):
+            for j, t in enumerate(self.taus):
+                lines.append(f"{g!r},{t!r},{int(self.unstable_roots[i, j])}")
+        return "\n".join(lines) + "\n"
+
+
+def law_stability_chart(
+    car: QuarterCar, law: ControlLaw, gains: Sequence[float], taus: Sequence[float]
+) -> LawStabilityChart:
+    """Exact stability map of the ideal ``law`` over gains [N*s/m] x delays [s].
+
+    ``P`` does not depend on the gain and ``Q = g Q1``, so each gain costs one
+    crossing analysis (polynomial roots); counts at every delay follow from
+    its switches.
+    """
+    g = np.asarray(gains, dtype=float).ravel()
+    t = np.asarray(taus, dtype=float).ravel()
+    if g.size == 0 or t.size == 0 or np.any(g < 0) or np.any(t < 0):
+        raise ValueError("gains and taus must be non-empty and >= 0")
+    ideal = law.ideal()
+    unit = _unit_qp(car, ideal)
+    tau_max = max(float(t.max()), 1e-9)
+    counts = np.zeros((g.size, t.size), dtype=int)
+    crit = np.full(g.size, np.nan)
+    for i, gi in enumerate(g):
+        a = analyze_delay_stability(QuasiPolynomial(unit.p, gi * unit.q), tau_max)
+        counts[i] = [a.unstable_roots_at(float(tj)) for tj in t]
+        if a.critical_delay is not None:
+            crit[i] = a.critical_delay
+    return LawStabilityChart(
+        ideal, g, t, counts, crit, delay_independent_gain_intervals(unit.p, unit.q)
+    )
