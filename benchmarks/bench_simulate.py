@@ -167,7 +167,7 @@ def main() -> None:
     from delaysusp.model.quarter_car import PAPER_TABLE2, quarter_car_dde
     from delaysusp.model.roads import SpeedBump
     from delaysusp.simulation._mos import method_of_steps
-    from delaysusp.simulation.simulate import simulate_batch
+    from delaysusp.simulation.batch import simulate_batch
 
     print(f"cores: {os.cpu_count()} (shared with other jobs: timings may be inflated)")
     print(f"case: c_r = {CR:g} N*s/m, tau = {TAU:g} s, speed bump (defaults), T = {T:g} s\n")

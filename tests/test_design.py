@@ -12,7 +12,9 @@ from delaysusp.model.control_laws import ConstantDamping, Skyhook
 from delaysusp.model.quarter_car import PAPER_TABLE2
 from delaysusp.model.roads import KMH, ISO8608Road, SpeedBump
 from delaysusp.simulation.simulate import simulate
-from delaysusp.studies.design import comfort_vs_delay, design, evaluate, pareto_front
+from delaysusp.studies.delay_benefit import comfort_vs_delay
+from delaysusp.studies.design import design, evaluate
+from delaysusp.studies.pareto import pareto_front
 
 CAR = PAPER_TABLE2
 ROAD = ISO8608Road("C", 50 * KMH, 0)

@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 
 from delaysusp.model.dde import LinearDDE
+from delaysusp.model.force_law import ForceLaw
 from delaysusp.model.quarter_car import PAPER_TABLE2, quarter_car_dde
 from delaysusp.model.roads import SpeedBump, StepRoad
 from delaysusp.simulation._mos import method_of_steps
-from delaysusp.model.force_law import ForceLaw
 from delaysusp.simulation.integrate import integrate_dde, node_grid
 
 # A damped oscillator with delayed damping, forced so that x = (sin wt, w cos wt) for t >= 0

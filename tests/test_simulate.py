@@ -11,7 +11,8 @@ from delaysusp.model.quarter_car import PAPER_TABLE2, quarter_car_dde
 from delaysusp.model.roads import PAPER_FIT_BUMP, PAPER_FIT_DURATION, ISO8608Road, SpeedBump
 from delaysusp.signals.indices import envelope_growth_rate
 from delaysusp.simulation._mos import method_of_steps
-from delaysusp.simulation.simulate import simulate, simulate_batch
+from delaysusp.simulation.batch import simulate_batch
+from delaysusp.simulation.simulate import simulate
 
 # The paper's section-4 cases: c_r = 800 (delay-independent, Table 3) and 1300 (Table 4)
 PAPER_CASES = [(800.0, 0.0, 5.0), (800.0, 0.4, 5.0), (1300.0, 0.024, 5.0), (1300.0, 0.025, 5.0)]

@@ -29,7 +29,7 @@ _EXPORTS = {
     "characteristic_roots": "analysis.roots",
     "stability_chart": "analysis.chart",
     "simulate": "simulation.simulate",
-    "simulate_batch": "simulation.simulate",
+    "simulate_batch": "simulation.batch",
     "SpeedBump": "model.roads",
     "ISO8608Road": "model.roads",
     "frequency_response": "analysis.response",

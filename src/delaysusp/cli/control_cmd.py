@@ -139,33 +139,43 @@ def run(args: argparse.Namespace) -> int:
     names = list(LAWS) if args.law == "all" else [args.law]
     if args.chart_gain or args.chart_tau:
         return _chart(args, car, names)
-    rows = []
-    for name in names:
-        law = law_from_args(args, name)
-        row: dict = {"law": law.to_dict(), "description": law.describe()}
-        if law.linear_law:
-            st = law_stability(car, law, max(args.tau_max, args.tau))
-            row["stability"] = st.to_dict()
-            row["stable_at_tau"] = st.analysis.is_stable_at(args.tau)
-        if not args.no_simulate:
-            variants = (
-                [("semiactive", replace(law, semiactive=True)), ("ideal", law.ideal())]
-                if law.linear_law
-                else [("semiactive", law)]
-            )
-            for damper, lw in variants:
-                r = simulate(car, args.tau, road, args.duration, law=lw)
-                row[damper] = {
-                    "rms": r.rms,
-                    "weighted_rms_body_acceleration": r.weighted_rms,
-                    "tire_load_ratio": r.tire_load_ratio,
-                    "diverged": r.diverged,
-                    "diverged_at": r.diverged_at,
-                }
-        rows.append(row)
+    rows = [_law_row(args, car, road, name) for name in names]
     if args.json:
         print_json({"tau_s": args.tau, "road": road.to_dict(), "laws": rows})
         return 0
+    _print_stability(args, road, rows)
+    if not args.no_simulate:
+        _print_ride(rows)
+    return 0
+
+
+def _law_row(args, car, road, name: str) -> dict:
+    """Exact stability and the ride of one law (both dampers for a linear law)."""
+    law = law_from_args(args, name)
+    row: dict = {"law": law.to_dict(), "description": law.describe()}
+    if law.linear_law:
+        st = law_stability(car, law, max(args.tau_max, args.tau))
+        row["stability"] = st.to_dict()
+        row["stable_at_tau"] = st.analysis.is_stable_at(args.tau)
+    if not args.no_simulate:
+        variants = (
+            [("semiactive", replace(law, semiactive=True)), ("ideal", law.ideal())]
+            if law.linear_law
+            else [("semiactive", law)]
+        )
+        for damper, lw in variants:
+            r = simulate(car, args.tau, road, args.duration, law=lw)
+            row[damper] = {
+                "rms": r.rms,
+                "weighted_rms_body_acceleration": r.weighted_rms,
+                "tire_load_ratio": r.tire_load_ratio,
+                "diverged": r.diverged,
+                "diverged_at": r.diverged_at,
+            }
+    return row
+
+
+def _print_stability(args, road, rows: list[dict]) -> None:
     print(
         f"Control laws through the delayed damper; ride at tau = {args.tau:g} s over "
         f"{road.to_dict()['kind']}, {args.duration:g} s; damper band "
@@ -191,32 +201,33 @@ def run(args: argparse.Namespace) -> int:
             f"{'none' if crit is None else f'{crit * 1e3:.4g}':<19}  "
             f"{_fmt_windows(st['stable_delay_intervals'])}"
         )
-    if not args.no_simulate:
-        print()
-        print(
-            "  law            damper       a_w [m/s^2]  RMS z2'' [m/s^2]  RMS travel [m]  "
-            "RMS tire load [N]  status"
-        )
-        for row in rows:
-            for damper in ("semiactive", "ideal"):
-                r = row.get(damper)
-                if r is None:
-                    continue
-                status = f"DIVERGED at {r['diverged_at']:.3g} s" if r["diverged"] else "ok"
-                if damper == "ideal" and not row.get("stable_at_tau", True):
-                    status += " (linear law unstable at this tau: grows)"
-                aw = r["weighted_rms_body_acceleration"]
-                print(
-                    f"  {row['law']['law']:<13}  {damper:<11}  {aw:11.4g}  "
-                    f"{r['rms']['body_acceleration']:16.4g}  {r['rms']['suspension_travel']:14.4g}"
-                    f"  {r['rms']['tire_load']:17.4g}  {status}"
-                )
-        print()
-        print(
-            "  a_w: ISO 2631-1 W_k weighted RMS body acceleration; semi-active: force clipped to "
-            "[c_min v, c_max v] at the current relative velocity (never does positive work)"
-        )
-    return 0
+
+
+def _print_ride(rows: list[dict]) -> None:
+    print()
+    print(
+        "  law            damper       a_w [m/s^2]  RMS z2'' [m/s^2]  RMS travel [m]  "
+        "RMS tire load [N]  status"
+    )
+    for row in rows:
+        for damper in ("semiactive", "ideal"):
+            r = row.get(damper)
+            if r is None:
+                continue
+            status = f"DIVERGED at {r['diverged_at']:.3g} s" if r["diverged"] else "ok"
+            if damper == "ideal" and not row.get("stable_at_tau", True):
+                status += " (linear law unstable at this tau: grows)"
+            aw = r["weighted_rms_body_acceleration"]
+            print(
+                f"  {row['law']['law']:<13}  {damper:<11}  {aw:11.4g}  "
+                f"{r['rms']['body_acceleration']:16.4g}  {r['rms']['suspension_travel']:14.4g}"
+                f"  {r['rms']['tire_load']:17.4g}  {status}"
+            )
+    print()
+    print(
+        "  a_w: ISO 2631-1 W_k weighted RMS body acceleration; semi-active: force clipped to "
+        "[c_min v, c_max v] at the current relative velocity (never does positive work)"
+    )
 
 
 def _chart(args, car, names) -> int:

@@ -7,14 +7,14 @@ import argparse
 import numpy as np
 
 from ..model.control_laws import paper_damper
+from ..studies.delay_benefit import comfort_vs_delay
 from ..studies.design import (
     DesignConstraints,
     UnstableBaselineError,
-    comfort_vs_delay,
     default_gain_range,
     design,
-    pareto_front,
 )
+from ..studies.pareto import pareto_front
 from .common import (
     CliError,
     add_model_options,

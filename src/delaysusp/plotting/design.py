@@ -9,7 +9,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from ..analysis.law_stability import LawStabilityChart  # noqa: E402
-from ..studies.design import DelayStudy, DesignResult, ParetoFront  # noqa: E402
+from ..studies.delay_benefit import DelayStudy  # noqa: E402
+from ..studies.design import DesignResult  # noqa: E402
+from ..studies.pareto import ParetoFront  # noqa: E402
 
 __all__ = ["plot_pareto", "plot_law_chart", "save_design_figure"]
 

@@ -175,7 +175,7 @@ def node_grid(
     if steps > MAX_STEPS:
         raise ValueError(
             f"{steps:.3g} steps of {dt:.3g} s over {duration:g} s is too many (at most "
-            f"{MAX_STEPS:.0e}); pass a larger --dt or a shorter --duration"
+            f"{MAX_STEPS:.0e}); pass a larger dt or a shorter duration"
         )
     h = duration / steps
     uniform = np.arange(steps + 1) * h

@@ -16,10 +16,10 @@ not given it defaults to the paper's setting (constant ``c_r`` of the car,
 ideal delayed force) at the same delay, so the design is compared with the
 paper "under the same constraints": never worse in travel and tire load.
 
-:func:`pareto_front` samples the gains and returns the non-dominated
+:func:`~delaysusp.studies.pareto.pareto_front` samples the gains and returns the non-dominated
 settings of comfort (``a_w``) against road holding (RMS dynamic tire load
 ratio), with the gains where the ideal law loses stability at ``tau``.
-:func:`comfort_vs_delay` answers the paper's remark that a well-chosen delay
+:func:`~delaysusp.studies.delay_benefit.comfort_vs_delay` answers the paper's remark that a well-chosen delay
 improves comfort with numbers -- with the caveat that the delay is a
 property of the hardware, rarely a design choice.
 """
@@ -30,7 +30,7 @@ import math
 import os
 from collections.abc import Sequence
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from typing import Literal
 
 import numpy as np
@@ -51,14 +51,10 @@ __all__ = [
     "DesignConstraints",
     "Evaluation",
     "DesignResult",
-    "ParetoFront",
-    "DelayStudy",
     "evaluate",
     "default_gain_range",
     "UnstableBaselineError",
     "design",
-    "pareto_front",
-    "comfort_vs_delay",
 ]
 
 Statistic = Literal["peak", "rms"]
@@ -167,7 +163,7 @@ class Evaluation:
         }
 
 
-def _linear_stable(car: QuarterCar, law: ControlLaw, tau: float) -> bool | None:
+def linear_stable_at(car: QuarterCar, law: ControlLaw, tau: float) -> bool | None:
     if not law.linear_law:
         return None
     return law_stability(car, law, max(tau, 1e-6) * 1.01 + 1e-6).analysis.is_stable_at(tau)
@@ -196,12 +192,13 @@ def evaluate(
         tire_load_ratio=ratio,
         rms_tire_load_ratio=v["tire_load_ratio"],
         diverged=bool(v["diverged"]),
-        linear_stable=_linear_stable(car, law, float(tau)),
+        linear_stable=linear_stable_at(car, law, float(tau)),
         indices=v,
     )
 
 
-def _map(fn, items, workers):
+def map_threads(fn, items, workers):
+    """``[fn(i) for i in items]`` on ``workers`` threads (the kernel releases the GIL)."""
     items = list(items)
     if workers == 1 or len(items) < 2:
         return [fn(i) for i in items]
@@ -274,7 +271,7 @@ def _optimise(
         cands = [law.with_gain(g).with_parameter("alpha", a) for a in alphas for g in gains]
     else:
         cands = [law.with_gain(g) for g in gains]
-    evals = _map(
+    evals = map_threads(
         lambda lw: evaluate(car, lw, tau, road, duration, statistic=statistic), cands, workers
     )
     feasible = [e for e in evals if e.feasible(max_travel, max_ratio)]
@@ -417,201 +414,3 @@ def design(
         tau=float(tau),
         notes=notes,
     )
-
-
-# ---------------------------------------------------------------------------
-# Pareto front and stability boundary
-
-
-@dataclass
-class ParetoFront:
-    """Comfort vs road holding of a law over its gains at one delay.
-
-    Attributes
-    ----------
-    semiactive : list of Evaluation
-        The law with its semi-active damper (empty for an ideal-only request).
-    ideal : list of Evaluation
-        The ideal (linear) law at the same gains (empty for switching laws).
-    front : list of Evaluation
-        Non-dominated stable settings (lower ``a_w`` and lower RMS tire-load ratio), of both.
-    stability_boundary : list of float
-        Gains [N*s/m] where the ideal law changes stability at ``tau``.
-    paper : Evaluation
-    tau : float
-    """
-
-    semiactive: list[Evaluation]
-    ideal: list[Evaluation]
-    front: list[Evaluation]
-    stability_boundary: list[float]
-    paper: Evaluation
-    tau: float
-
-    def to_dict(self) -> dict:
-        def rows(evs):
-            return [
-                {
-                    "gain": e.law.gain,
-                    "weighted_rms_body_acceleration": e.comfort,
-                    "rms_tire_load_ratio": e.rms_tire_load_ratio,
-                    "linear_stable": e.linear_stable,
-                    "diverged": e.diverged,
-                }
-                for e in evs
-            ]
-
-        return {
-            "tau_s": self.tau,
-            "semiactive": rows(self.semiactive),
-            "ideal": rows(self.ideal),
-            "front": rows(self.front),
-            "stability_boundary_gain": list(self.stability_boundary),
-            "paper": self.paper.to_dict(),
-        }
-
-
-def _non_dominated(evs: list[Evaluation]) -> list[Evaluation]:
-    pts = [e for e in evs if e.stable_enough()]
-    out = []
-    for e in pts:
-        dominated = any(
-            o.comfort <= e.comfort
-            and o.rms_tire_load_ratio <= e.rms_tire_load_ratio
-            and (o.comfort < e.comfort or o.rms_tire_load_ratio < e.rms_tire_load_ratio)
-            for o in pts
-        )
-        if not dominated:
-            out.append(e)
-    return sorted(out, key=lambda e: e.comfort)
-
-
-def _stability_boundary(car, law, tau, gains) -> list[float]:
-    """Gains where the ideal law's stability at ``tau`` flips (bisection between grid points)."""
-    if not law.linear_law:
-        return []
-
-    def stable(g):
-        return bool(_linear_stable(car, law.ideal().with_gain(g), tau))
-
-    flags = [stable(g) for g in gains]
-    out = []
-    for i in range(len(gains) - 1):
-        if flags[i] != flags[i + 1]:
-            a, b = gains[i], gains[i + 1]
-            for _ in range(40):
-                m = 0.5 * (a + b)
-                if stable(m) == flags[i]:
-                    a = m
-                else:
-                    b = m
-            out.append(0.5 * (a + b))
-    return out
-
-
-def pareto_front(
-    car: QuarterCar,
-    law: ControlLaw,
-    tau: float,
-    road: Road,
-    duration: float,
-    gains: Sequence[float],
-    *,
-    workers: int | None = None,
-) -> ParetoFront:
-    """Comfort ``a_w`` vs RMS tire-load ratio over ``gains`` [N*s/m] at delay ``tau`` [s]."""
-    workers = int(workers or os.cpu_count() or 1)
-    gains = [float(g) for g in gains]
-    semi = replace(law, semiactive=True) if law.linear_law else law
-    evs_semi = _map(lambda g: evaluate(car, semi.with_gain(g), tau, road, duration), gains, workers)
-    evs_ideal = (
-        _map(lambda g: evaluate(car, law.ideal().with_gain(g), tau, road, duration), gains, workers)
-        if law.linear_law
-        else []
-    )
-    paper = evaluate(car, paper_damper(car), tau, road, duration)
-    return ParetoFront(
-        semiactive=evs_semi,
-        ideal=evs_ideal,
-        front=_non_dominated(evs_semi + evs_ideal),
-        stability_boundary=_stability_boundary(car, law, tau, gains),
-        paper=paper,
-        tau=float(tau),
-    )
-
-
-# ---------------------------------------------------------------------------
-# does a well-chosen delay improve comfort?
-
-
-@dataclass
-class DelayStudy:
-    """``a_w`` of one setting over delays (the paper's claim, as numbers).
-
-    Attributes
-    ----------
-    law : ControlLaw
-    taus : ndarray
-        [s].
-    comfort : ndarray
-        ``a_w`` [m/s^2] (NaN where the run diverged).
-    stable : ndarray of bool or None
-        Exact stability of the ideal law at each delay (None for switching laws).
-    best_tau : float
-        Delay with the lowest ``a_w`` among stable, non-diverged runs [s].
-    improvement_over_zero_delay : float
-        ``1 - a_w(best_tau) / a_w(0)`` (the first delay of ``taus`` if 0 is not in it).
-    caveat : str
-    """
-
-    law: ControlLaw
-    taus: np.ndarray
-    comfort: np.ndarray
-    stable: np.ndarray | None
-    best_tau: float
-    improvement_over_zero_delay: float
-    caveat: str = (
-        "the delay is a property of the sensor, controller and valve, rarely a design "
-        "choice; a delay that helps one road and speed may not help another, and it "
-        "narrows the stability margin"
-    )
-
-    def to_dict(self) -> dict:
-        return {
-            "law": self.law.to_dict(),
-            "taus_s": self.taus.tolist(),
-            "weighted_rms_body_acceleration": [
-                None if not np.isfinite(v) else float(v) for v in self.comfort
-            ],
-            "stable": None if self.stable is None else self.stable.tolist(),
-            "best_tau_s": self.best_tau,
-            "improvement_over_zero_delay": self.improvement_over_zero_delay,
-            "caveat": self.caveat,
-        }
-
-
-def comfort_vs_delay(
-    car: QuarterCar,
-    law: ControlLaw,
-    taus: Sequence[float],
-    road: Road,
-    duration: float,
-    *,
-    workers: int | None = None,
-) -> DelayStudy:
-    """``a_w`` of ``law`` over ``taus`` [s], with exact stability and the best delay."""
-    workers = int(workers or os.cpu_count() or 1)
-    t = np.asarray(taus, dtype=float)
-    evs = _map(lambda tau: evaluate(car, law, tau, road, duration), t, workers)
-    comfort = np.array([e.comfort if not e.diverged else np.nan for e in evs])
-    stable = None
-    ok = np.array([not e.diverged for e in evs])
-    if law.linear_law and not law.semiactive:
-        analysis = law_stability(car, law, max(float(t.max()), 1e-6)).analysis
-        stable = np.array([analysis.is_stable_at(float(v)) for v in t])
-        ok &= stable
-    if not np.any(ok):
-        return DelayStudy(law, t, comfort, stable, math.nan, math.nan)
-    masked = np.where(ok, comfort, np.inf)
-    best = int(np.argmin(masked))
-    return DelayStudy(law, t, comfort, stable, float(t[best]), 1.0 - masked[best] / comfort[0])

@@ -1,0 +1,205 @@
+"""Many simulations over one road, on all cores.
+
+:func:`simulate_batch` runs many parameter sets (any model field and ``tau``)
+through :func:`~delaysusp.simulation.simulate.simulate`: the compiled kernel
+releases the GIL, so a thread pool runs one simulation per core with no
+copying, and only the indices come back unless series are asked for (memory
+grows with the batch, not with the steps).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Sequence
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .._util.progress import ProgressCallback, track
+from ..model.outputs import OUTPUT_NAMES
+from ..model.quarter_car import QuarterCar
+from ..model.roads import Road
+from .integrate import DEFAULT_STATE_BOUND
+from .simulate import SimulationResult, _validate, simulate, step_for
+
+__all__ = ["BatchResult", "simulate_batch"]
+
+
+@dataclass(frozen=True, eq=False)
+class BatchResult:
+    """Indices of many simulations, as arrays over the batch.
+
+    Attributes
+    ----------
+    cars : list of QuarterCar
+    tau : ndarray
+        Delays [s].
+    rms, peak : dict of str -> ndarray
+        Per index, one value per case.
+    tire_load_ratio : ndarray
+    diverged : ndarray of bool
+    diverged_at : ndarray
+        [s], NaN where the run did not diverge.
+    dt : float
+        Step used per case [s] (one per delay).
+    results : list of SimulationResult or None
+        With series, when ``output_series`` was asked for.
+    """
+
+    cars: list[QuarterCar]
+    tau: np.ndarray
+    rms: dict[str, np.ndarray]
+    peak: dict[str, np.ndarray]
+    tire_load_ratio: np.ndarray
+    diverged: np.ndarray
+    diverged_at: np.ndarray
+    dt: np.ndarray
+    duration: float
+    results: list[SimulationResult] | None = field(default=None, repr=False)
+
+    def __len__(self) -> int:
+        return self.tau.size
+
+    def to_dict(self) -> dict:
+        """JSON-ready: one list per quantity (null where not diverged)."""
+        return {
+            "n": len(self),
+            "dt_s": self.dt.tolist(),
+            "duration_s": self.duration,
+            "tau_s": self.tau.tolist(),
+            "adjustable_damping": [c.adjustable_damping for c in self.cars],
+            "rms": {k: v.tolist() for k, v in self.rms.items()},
+            "peak": {k: v.tolist() for k, v in self.peak.items()},
+            "tire_load_ratio": self.tire_load_ratio.tolist(),
+            "diverged": self.diverged.tolist(),
+            "diverged_at": [None if np.isnan(v) else float(v) for v in self.diverged_at],
+        }
+
+
+def simulate_batch(
+    cars: QuarterCar | Sequence[QuarterCar],
+    taus: float | Sequence[float],
+    road: Road,
+    duration: float,
+    dt: float | None = None,
+    *,
+    history: Sequence[float] | None = None,
+    output_series: bool = False,
+    state_bound: float = DEFAULT_STATE_BOUND,
+    workers: int | None = None,
+    chunk: int = 64,
+    progress: ProgressCallback | None = None,
+) -> BatchResult:
+    """Many simulations over one road, spread over all CPU cores.
+
+    ``cars`` and ``taus`` broadcast against each other (one car and many
+    delays, many cars and one delay, or two equal-length lists; build cars
+    with e.g. ``[car.with_adjustable_damping(c) for c in crs]`` or
+    ``dataclasses.replace``). Cases with the same delay share one step (the smallest
+    default of their cars, or ``dt``) so the node grid and road samples are computed
+    once per delay.
+
+    Parameters
+    ----------
+    cars : QuarterCar or sequence of QuarterCar
+    taus : float or sequence of float
+        Delays [s].
+    road : Road
+    duration : float
+        [s].
+    dt : float, optional
+        Step for every case [s] (default: per delay, see above).
+    history, state_bound
+        As in :func:`simulate`.
+    output_series : bool
+        Keep every case's series in ``results`` (memory grows with steps x cases).
+    workers : int, optional
+        Threads (default: ``os.cpu_count()``).
+    chunk : int
+        Cases per task.
+    progress : callable, optional
+        ``progress(done, total)`` after each chunk of cases.
+
+    Returns
+    -------
+    BatchResult
+    """
+    car_list = [cars] if isinstance(cars, QuarterCar) else list(cars)
+    tau_arr = np.atleast_1d(np.asarray(taus, dtype=float))
+    if len(car_list) == 0 or tau_arr.size == 0:
+        raise ValueError("empty batch")
+    size = max(len(car_list), tau_arr.size)
+    if len(car_list) not in (1, size) or tau_arr.size not in (1, size):
+        raise ValueError("cars and taus must have equal lengths or length 1")
+    car_list = car_list * size if len(car_list) == 1 else car_list
+    tau_arr = np.broadcast_to(tau_arr, (size,)).copy()
+    for tau in tau_arr:
+        _validate(tau, duration, dt)
+    duration = float(duration)
+    # one step per delay (the smallest default over its cars): grid and road samples are shared
+    dt_of: dict[float, float] = {}
+    for car, tau in zip(car_list, tau_arr, strict=True):
+        h = (
+            float(dt)
+            if dt is not None
+            else step_for(car, None, float(tau), road.max_frequency, duration)
+        )
+        dt_of[float(tau)] = min(h, dt_of.get(float(tau), math.inf))
+    cache: dict = {}  # shared by the threads: closed loops and node grids
+
+    rms = {k: np.zeros(size) for k in OUTPUT_NAMES}
+    peak = {k: np.zeros(size) for k in OUTPUT_NAMES}
+    ratio = np.zeros(size)
+    diverged = np.zeros(size, dtype=bool)
+    diverged_at = np.full(size, np.nan)
+    results: list[SimulationResult | None] = [None] * size
+
+    def work(lo: int, hi: int) -> int:
+        for i in range(lo, hi):
+            tau = float(tau_arr[i])
+            r = simulate(
+                car_list[i],
+                tau,
+                road,
+                duration,
+                dt_of[tau],
+                history=history,
+                state_bound=state_bound,
+                output_series=output_series,
+                cache=cache,
+            )
+            for name in OUTPUT_NAMES:
+                rms[name][i] = r.rms[name]
+                peak[name][i] = r.peak[name]
+            ratio[i] = r.tire_load_ratio
+            diverged[i] = r.diverged
+            if r.diverged:
+                diverged_at[i] = r.diverged_at
+            if output_series:
+                results[i] = r
+        return hi - lo
+
+    bounds = [(lo, min(lo + chunk, size)) for lo in range(0, size, chunk)]
+    nworkers = workers or os.cpu_count() or 1
+    if nworkers == 1 or len(bounds) == 1:
+        for lo, hi in track(bounds, progress):
+            work(lo, hi)
+    else:
+        with ThreadPoolExecutor(max_workers=nworkers) as pool:
+            futures = [pool.submit(work, lo, hi) for lo, hi in bounds]
+            for fut in track(futures, progress):
+                fut.result()
+    return BatchResult(
+        cars=car_list,
+        tau=tau_arr,
+        rms=rms,
+        peak=peak,
+        tire_load_ratio=ratio,
+        diverged=diverged,
+        diverged_at=diverged_at,
+        dt=np.array([dt_of[float(tau)] for tau in tau_arr]),
+        duration=duration,
+        results=results if output_series else None,
+    )
