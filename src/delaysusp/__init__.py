@@ -9,12 +9,31 @@ import importlib
 __version__ = "0.1.0"
 
 # Public names -> defining module; imported on first use (PEP 562) so that
-# `import delaysusp` and the CLI start fast.
+# `import delaysusp` and the CLI start fast. Grouped by layer.
 _EXPORTS = {
+    # model
     "PAPER_TABLE2": "model.quarter_car",
-    "LinearDDE": "model.dde",
     "QuarterCar": "model.quarter_car",
     "quarter_car_dde": "model.quarter_car",
+    "LinearDDE": "model.dde",
+    "OUTPUTS": "model.outputs",
+    "Axis": "model.axes",
+    "parse_axis": "model.axes",
+    "KMH": "model.roads",
+    "SpeedBump": "model.roads",
+    "ISO8608Road": "model.roads",
+    "StepRoad": "model.roads",
+    "SineRoad": "model.roads",
+    "SweptSineRoad": "model.roads",
+    "ProfileRoad": "model.roads",
+    "ControlLaw": "model.control_laws",
+    "ConstantDamping": "model.control_laws",
+    "Skyhook": "model.control_laws",
+    "OnOffSkyhook": "model.control_laws",
+    "Groundhook": "model.control_laws",
+    "HybridSkyGround": "model.control_laws",
+    "make_law": "model.control_laws",
+    # analysis
     "QuasiPolynomial": "analysis.quasipoly",
     "quarter_car_quasi_polynomial": "analysis.quasipoly",
     "quasi_polynomial_from_dde": "analysis.quasipoly",
@@ -27,16 +46,29 @@ _EXPORTS = {
     "delay_independent_gain_intervals": "analysis.stability",
     "quarter_car_stability": "analysis.stability",
     "characteristic_roots": "analysis.roots",
+    "root_locus": "analysis.locus",
     "stability_chart": "analysis.chart",
-    "simulate": "simulation.simulate",
-    "simulate_batch": "simulation.batch",
-    "SpeedBump": "model.roads",
-    "ISO8608Road": "model.roads",
     "frequency_response": "analysis.response",
     "quarter_car_frequency_response": "analysis.response",
+    "law_stability": "analysis.law_stability",
+    "law_stability_chart": "analysis.law_stability",
+    # simulation
+    "simulate": "simulation.simulate",
+    "SimulationResult": "simulation.simulate",
+    "simulate_batch": "simulation.batch",
+    # signals
     "spectrogram": "signals.timefreq",
     "band_power": "signals.timefreq",
     "weighted_rms": "signals.comfort",
+    # studies
+    "time_frequency_study": "studies.timefreq",
+    "SweepSpec": "studies.sweep",
+    "run_sweep": "studies.sweep",
+    "DesignConstraints": "studies.design",
+    "design": "studies.design",
+    "pareto_front": "studies.pareto",
+    "comfort_vs_delay": "studies.delay_benefit",
+    "run_study": "studies.paper",
 }
 
 __all__ = ["__version__", *_EXPORTS]
@@ -48,3 +80,8 @@ def __getattr__(name: str):
         globals()[name] = value
         return value
     raise AttributeError(f"module 'delaysusp' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    """The public names (``dir(delaysusp)`` in a notebook), not the lazy loader's internals."""
+    return sorted(__all__)
