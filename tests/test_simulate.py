@@ -1,6 +1,7 @@
 """simulate / simulate_batch against an independent method-of-steps reference and the paper."""
 
 import json
+import math
 
 import numpy as np
 import pytest
@@ -120,3 +121,20 @@ def test_history_and_zero_delay_and_random_road():
         simulate(car, -1.0, SpeedBump(), 1.0)
     with pytest.raises(ValueError):
         simulate(car, 0.1, SpeedBump(), 0.0)
+
+
+def test_step_beyond_rk4_stability_is_refused_with_the_limit():
+    """Issue 11: a stable car must not be reported DIVERGED because the user's dt is too big."""
+    from delaysusp.simulation.integrate import RK4_STABILITY_LIMIT, fastest_mode
+
+    car = PAPER_TABLE2.with_adjustable_damping(800.0)
+    omega = fastest_mode(quarter_car_dde(car))
+    # the fastest mode is the wheel hop, sqrt((k1 + k2) / m1) up to damping: independent estimate
+    assert omega == pytest.approx(
+        math.sqrt((car.tire_stiffness + car.suspension_stiffness) / car.unsprung_mass), rel=0.2
+    )
+    limit = RK4_STABILITY_LIMIT / omega
+    with pytest.raises(ValueError, match=r"stability limit.*use dt <= "):
+        simulate(car, 0.02, SpeedBump(), 2.0, dt=1.05 * limit)
+    ok = simulate(car, 0.0, SpeedBump(), 5.0, dt=0.9 * limit)
+    assert not ok.diverged  # just inside the limit, RK4 is stable and so is the car

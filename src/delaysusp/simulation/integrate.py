@@ -60,6 +60,9 @@ __all__ = [
     "DEFAULT_STATE_BOUND",
     "PROPAGATION_LEVELS",
     "PHASE_TOLERANCE",
+    "RK4_STABILITY_LIMIT",
+    "fastest_mode",
+    "check_step",
     "prepare_grid",
 ]
 
@@ -75,6 +78,9 @@ PROPAGATION_LEVELS = 5
 PHASE_TOLERANCE = 4.0e-5
 #: Largest ``h omega_max`` of the default step.
 MAX_STEP_PHASE = 0.1
+#: RK4's stability limit ``|lambda| h`` on the negative real axis (2.785; 2.828 on the
+#: imaginary axis): a user step beyond it would make the method, not the car, diverge.
+RK4_STABILITY_LIMIT = 2.78
 
 Forcing = Callable[[np.ndarray], np.ndarray]
 Method = Literal["compiled", "reference"]
@@ -130,6 +136,30 @@ class Trajectory:
         return np.sqrt(self.integral_y2 / te) if te > 0 else np.zeros_like(self.integral_y2)
 
 
+def fastest_mode(dde: LinearDDE) -> float:
+    """Largest ``|lambda|`` [rad/s] of ``A`` and ``A + B`` (the loop open and closed at tau = 0)."""
+    lam = np.concatenate([np.linalg.eigvals(dde.A), np.linalg.eigvals(dde.A + dde.B)])
+    return float(np.max(np.abs(lam)))
+
+
+def check_step(dde: LinearDDE, dt: float) -> None:
+    """Refuse a step beyond RK4's stability limit for the fastest mode of ``dde``.
+
+    Raises
+    ------
+    ValueError
+        ``fastest_mode(dde) * dt > RK4_STABILITY_LIMIT``: the integration itself
+        would grow without bound, and "diverged" would describe the method, not the car.
+    """
+    omega = fastest_mode(dde)
+    if omega * float(dt) > RK4_STABILITY_LIMIT:
+        raise ValueError(
+            f"dt = {dt:g} s is beyond RK4's stability limit for this system: its fastest mode "
+            f"is {omega:.4g} rad/s and |lambda| dt = {omega * dt:.3g} > {RK4_STABILITY_LIMIT}; "
+            f"use dt <= {RK4_STABILITY_LIMIT / omega:.3g} s (or the default step)"
+        )
+
+
 def default_step(
     dde: LinearDDE, tau: float, max_frequency: float = 0.0, duration: float = 20.0
 ) -> float:
@@ -146,8 +176,7 @@ def default_step(
     1e-4 for the paper's cases). If ``tau > 0`` the step is also at most
     ``tau`` (no iteration inside a step).
     """
-    lam = np.concatenate([np.linalg.eigvals(dde.A), np.linalg.eigvals(dde.A + dde.B)])
-    omega = max(float(np.max(np.abs(lam))), 2.0 * math.pi * float(max_frequency), 1e-6)
+    omega = max(fastest_mode(dde), 2.0 * math.pi * float(max_frequency), 1e-6)
     span = max(omega * float(duration), 1.0)
     h = min(MAX_STEP_PHASE, (120.0 * PHASE_TOLERANCE / span) ** 0.25) / omega
     if tau > 0:

@@ -36,6 +36,7 @@ from ..model.roads import Road
 from .integrate import (
     DEFAULT_STATE_BOUND,
     Method,
+    check_step,
     default_step,
     integrate_dde,
     prepare_grid,
@@ -304,7 +305,9 @@ def simulate(
     duration : float
         Simulated time [s], > 0.
     dt : float, optional
-        Step [s]; default from the fastest mode and ``tau`` (:func:`step_for`).
+        Step [s]; default from the fastest mode and ``tau`` (:func:`step_for`). A step
+        beyond RK4's stability limit for the fastest mode is refused
+        (:func:`~delaysusp.simulation.integrate.check_step`).
     law : ControlLaw, optional
         A control law acting through the delayed damper in place of the car's
         ``c_r`` (:func:`~delaysusp.model.control_laws.closed_loop`); ``None``:
@@ -336,6 +339,11 @@ def simulate(
         if step_key not in cache:
             cache[step_key] = step_for(car, law, tau, road.max_frequency, duration)
         dt = cache[step_key]
+    else:
+        check_key = ("checked", car, None if law is None else law.stiffest(), float(dt))
+        if check_key not in cache:
+            check_step(dde if law is None else law.stiffest().linear_dde(car), dt)
+            cache[check_key] = True
     grid_key = ("grid", tau, float(dt))
     if grid_key not in cache:
         bps = road.breakpoints(duration)
