@@ -101,7 +101,7 @@ def test_existing_output_needs_resume_or_overwrite(tmp_path, capsys):
             "--out", str(tmp_path / "s.csv"), "--quiet"]  # fmt: skip
     assert main(argv) == 0
     assert main(argv) == 2
-    assert "use resume" in capsys.readouterr().err
+    assert "use --resume" in capsys.readouterr().err
     assert main([*argv, "--overwrite"]) == 0
 
 
@@ -193,3 +193,43 @@ def test_impossible_requests_are_one_line_errors(capsys, argv):
     code = main(argv)
     _, err = capsys.readouterr()
     assert code == 2 and err.count("\n") == 1
+
+
+def test_second_writer_is_refused_while_a_sweep_runs(tmp_path, capsys):
+    """Issue 11: two sweeps into one file used to write every point twice."""
+    out = tmp_path / "busy.csv"
+    env = {**os.environ, "PYTHONPATH": SRC}
+    cmd = [sys.executable, "-m", "delaysusp", *ARGS, "--out", str(out), "--workers", "1",
+           "--chunk", "1", "--quiet"]  # fmt: skip
+    proc = subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    try:
+        deadline = time.monotonic() + 120
+        while not (out.exists() and out.read_bytes().count(b"\n") >= 3):
+            assert proc.poll() is None, proc.stderr.read().decode()
+            assert time.monotonic() < deadline
+            time.sleep(0.01)
+        for extra in (["--resume"], ["--overwrite"]):
+            assert main([*ARGS, "--out", str(out), *extra, "--quiet"]) == 2
+            err = capsys.readouterr().err
+            assert "being written by another sweep" in err and err.count("\n") == 1
+    finally:
+        proc.kill()
+        proc.wait(timeout=30)
+    # once the writer is gone (killed: the OS releases its lock), resume completes the grid
+    assert main([*ARGS, "--out", str(out), "--resume", "--quiet"]) == 0
+    rows = _rows(out)[1:]
+    assert len(rows) == 256 and len({tuple(r.split(",")[:2]) for r in rows}) == 256
+
+
+def test_resume_drops_duplicate_points(tmp_path, capsys):
+    out = tmp_path / "dup.csv"
+    small = ["sweep", "--x", "cr:600:900:3", "--y", "tau:0:0.02:3", "--duration", "1"]
+    assert main([*small, "--out", str(out), "--quiet"]) == 0
+    capsys.readouterr()
+    lines = _rows(out)
+    out.write_text("\n".join([*lines, *lines[1:4]]) + "\n")  # three points written twice
+    assert main([*small, "--out", str(out), "--resume", "--quiet", "--json"]) == 0
+    info = json.loads(capsys.readouterr().out)
+    assert info["computed"] == 0 and info["reused"] == 9
+    assert any("dropped 3 duplicate" in n for n in info["notes"])
+    assert sorted(_rows(out)[1:]) == sorted(lines[1:]) and _rows(out)[0] == lines[0]

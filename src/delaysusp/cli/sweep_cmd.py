@@ -17,6 +17,7 @@ import numpy as np
 
 from ..model.axes import parse_axis
 from ..studies.sweep import SweepSpec, run_sweep
+from ..studies.sweep_io import SweepLockedError
 from .common import (
     CliError,
     add_model_options,
@@ -124,7 +125,11 @@ def run(args: argparse.Namespace) -> int:
                 overwrite=args.overwrite,
                 progress=bar,
             )
-    except (FileExistsError, ValueError) as exc:
+    except FileExistsError:
+        raise CliError(
+            f"{args.out} exists; use --resume to continue it or --overwrite to start again"
+        ) from None
+    except (SweepLockedError, ValueError) as exc:
         raise CliError(str(exc)) from None
     except ImportError as exc:
         raise CliError(str(exc)) from None

@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
+from filelock import FileLock, Timeout
 
 from .._util.fileio import atomic_write_text
 from ..simulation.simulate import INDEX_COLUMNS
@@ -24,9 +25,27 @@ from ..simulation.simulate import INDEX_COLUMNS
 if TYPE_CHECKING:
     from .sweep import SweepSpec
 
-__all__ = ["format_row", "parse_row", "meta_path", "read_rows", "RowWriter", "open_rows"]
+__all__ = [
+    "format_row",
+    "parse_row",
+    "meta_path",
+    "lock_path",
+    "read_rows",
+    "RowWriter",
+    "open_rows",
+    "SweepLockedError",
+]
 
 _FSYNC_INTERVAL = 1.0  # [s]
+
+
+class SweepLockedError(RuntimeError):
+    """Another process is writing the same sweep file."""
+
+
+def lock_path(path: Path) -> Path:
+    """The lock file ``FILE.lock`` held for the whole run of a sweep writing ``FILE``."""
+    return path.with_name(path.name + ".lock")
 
 
 def _fmt(value) -> str:
@@ -87,14 +106,15 @@ def read_rows(path: Path, spec: SweepSpec, *, repair: bool) -> dict[int, dict]:
         k = index.get(key)
         if k is None:
             raise ValueError(f"{path}:{n}: point {key} is not on this sweep's grid")
-        rows.setdefault(k, parse_row(parts[2:]))
+        rows.setdefault(k, parse_row(parts[2:]))  # a point written twice keeps its first row
     return rows
 
 
 class RowWriter:
     """Append complete lines with one ``os.write`` each; fsync at most every second."""
 
-    def __init__(self, path: Path, header: str | None) -> None:
+    def __init__(self, path: Path, header: str | None, lock: FileLock | None = None) -> None:
+        self.lock = lock
         flags = os.O_WRONLY | os.O_APPEND | os.O_CREAT
         self.fd = os.open(path, flags, 0o644)
         self.last_sync = time.monotonic()
@@ -113,34 +133,75 @@ class RowWriter:
             self.last_sync = now
 
     def close(self) -> None:
-        os.fsync(self.fd)
-        os.close(self.fd)
+        try:
+            os.fsync(self.fd)
+            os.close(self.fd)
+        finally:
+            if self.lock is not None:
+                self.lock.release()
+
+
+def _acquire(path: Path) -> FileLock:
+    lock = FileLock(str(lock_path(path)))
+    try:
+        lock.acquire(timeout=0)
+    except Timeout:
+        raise SweepLockedError(
+            f"{path} is being written by another sweep (lock {lock_path(path).name} is held); "
+            "wait for it to finish or write to another file"
+        ) from None
+    return lock
+
+
+def _drop_duplicates(path: Path, spec: SweepSpec, done: dict[int, dict], notes: list[str]) -> None:
+    """Rewrite ``path`` atomically with one row per finished point, if it holds more."""
+    lines = path.read_text(encoding="utf-8").splitlines()
+    if len(lines) - 1 <= len(done):
+        return
+    header = ",".join(spec.columns) + "\n"
+    body = "".join(format_row(spec, k, done[k]) for k in sorted(done))
+    atomic_write_text(path, header + body)
+    notes.append(f"dropped {len(lines) - 1 - len(done)} duplicate row(s) of {path.name}")
 
 
 def open_rows(
     path: Path, spec: SweepSpec, *, resume: bool, overwrite: bool
 ) -> tuple[dict[int, dict], RowWriter, list[str]]:
-    """Prepare ``path`` for the rows of ``spec``: ``(finished rows, writer, notes)``.
+    """Lock ``path`` and prepare it for the rows of ``spec``: ``(finished rows, writer, notes)``.
 
-    A new or overwritten file gets the header; ``resume`` keeps the finished
-    rows of the same sweep (checked against the sidecar) and repairs a torn
-    last line. The sidecar is (re)written atomically.
+    The lock ``FILE.lock`` (:mod:`filelock`, released by the operating system
+    even when the process is killed) is held until the writer is closed, so a
+    second sweep into the same file is refused instead of writing every point
+    twice. A new or overwritten file gets the header; ``resume`` keeps the
+    finished rows of the same sweep (checked against the sidecar), repairs a
+    torn last line and drops duplicate points. The sidecar is (re)written atomically.
 
     Raises
     ------
+    SweepLockedError
+        Another process holds the lock.
     FileExistsError
         ``path`` exists and neither ``resume`` nor ``overwrite`` is set.
     ValueError
         ``resume`` on a file of another sweep.
     """
+    path.parent.mkdir(parents=True, exist_ok=True)
+    lock = _acquire(path)
+    try:
+        done, header, notes = _prepare(path, spec, resume=resume, overwrite=overwrite)
+        return done, RowWriter(path, header, lock), notes
+    except BaseException:
+        lock.release()
+        raise
+
+
+def _prepare(path: Path, spec: SweepSpec, *, resume: bool, overwrite: bool):
     notes: list[str] = []
     done: dict[int, dict] = {}
     meta = spec.to_dict()
     exists = path.exists() and path.stat().st_size > 0
     if exists and not (resume or overwrite):
-        raise FileExistsError(
-            f"{path} exists; use resume to continue it or overwrite to start again"
-        )
+        raise FileExistsError(f"{path} exists; resume it or overwrite it")
     if resume and exists:
         mp = meta_path(path)
         if mp.exists():
@@ -151,11 +212,12 @@ def open_rows(
         else:
             notes.append(f"no {mp.name}: only the header and grid were checked")
         done = read_rows(path, spec, repair=True)
-        header = None if path.read_bytes() else ",".join(spec.columns) + "\n"
+        if path.stat().st_size:
+            _drop_duplicates(path, spec, done, notes)
+        header = None if path.stat().st_size else ",".join(spec.columns) + "\n"
     else:
-        path.parent.mkdir(parents=True, exist_ok=True)
         if path.exists():
             os.truncate(path, 0)
         header = ",".join(spec.columns) + "\n"
     atomic_write_text(meta_path(path), json.dumps(meta, indent=2) + "\n")
-    return done, RowWriter(path, header), notes
+    return done, header, notes
