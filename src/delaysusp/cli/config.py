@@ -3,37 +3,28 @@
 Example::
 
     [model]                       # QuarterCar fields, SI units
-    sprung_mass = 350.0           # [kg]
-    adjustable_damping = 1300.0   # [N*s/m]  (alias: cr)
+    sprung_mass = 350.0           # [kg]  (alias: m2)
+    adjustable_damping = 1300.0   # [N*s/m]  (aliases: cr, c_r)
 
     [stability]                   # options of `delaysusp stability`
     tau_max = 0.5                 # [s]
 
 File values override the defaults; command-line flags override the file.
+``[model]`` keys are the names and aliases of :mod:`delaysusp.model.parameters`.
 """
 
 from __future__ import annotations
 
 import tomllib
-from dataclasses import fields
 from pathlib import Path
 from typing import Any
 
-from ..model.quarter_car import QuarterCar
+from ..model.parameters import CAR_PARAMETER_NAMES, canonical_parameter
 
-__all__ = ["ConfigError", "load_config", "MODEL_KEYS", "MODEL_ALIASES"]
+__all__ = ["ConfigError", "load_config", "MODEL_KEYS"]
 
-MODEL_KEYS = tuple(f.name for f in fields(QuarterCar))
-#: Short names accepted in ``[model]`` for the paper's symbols.
-MODEL_ALIASES = {
-    "cr": "adjustable_damping",
-    "c_r": "adjustable_damping",
-    "m2": "sprung_mass",
-    "m1": "unsprung_mass",
-    "k2": "suspension_stiffness",
-    "k1": "tire_stiffness",
-    "c2": "base_damping",
-}
+#: The ``[model]`` keys, canonical: the QuarterCar fields.
+MODEL_KEYS = CAR_PARAMETER_NAMES
 
 
 class ConfigError(ValueError):
@@ -69,11 +60,20 @@ def load_config(path: str | Path) -> dict[str, dict[str, Any]]:
     model = out.get("model", {})
     canonical: dict[str, Any] = {}
     for key, value in model.items():
-        name = MODEL_ALIASES.get(key, key)
-        if name not in MODEL_KEYS:
+        name = _model_key(key)
+        if name is None:
             allowed = ", ".join(MODEL_KEYS)
             raise ConfigError(f"config [model]: unknown key {key!r}; allowed: {allowed}")
         canonical[name] = value
     if model:
         out["model"] = canonical
     return out
+
+
+def _model_key(key: str) -> str | None:
+    """The QuarterCar field a ``[model]`` key names (``m2``, ``sprung-mass``), or None."""
+    try:
+        name = canonical_parameter(key)
+    except ValueError:
+        return None
+    return name if name in MODEL_KEYS else None  # tau is not a model key

@@ -3,7 +3,8 @@
 ``START`` and ``STOP`` are both included, ``COUNT`` points evenly spaced
 (``numpy.linspace``). ``NAME`` is ``tau`` (the delay [s]) or a
 :class:`~delaysusp.model.quarter_car.QuarterCar` field, by its full name (``-`` or ``_``)
-or by the paper's symbol::
+or by the paper's symbol (names, units, aliases and ranges:
+:mod:`delaysusp.model.parameters`)::
 
     cr:500:3000:251        adjustable damping c_r from 500 to 3000 N*s/m
     tau:0:0.3:301          delay from 0 to 0.3 s in 1 ms steps
@@ -13,11 +14,17 @@ or by the paper's symbol::
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 
 import numpy as np
 
-from .quarter_car import QuarterCar
+from .parameters import (
+    CONTROL_PARAMETER_UNITS,
+    PARAMETER_ALIASES,
+    PARAMETER_UNITS,
+    canonical_parameter,
+    parameter,
+)
 
 __all__ = [
     "Axis",
@@ -28,67 +35,7 @@ __all__ = [
     "CONTROL_PARAMETER_UNITS",
 ]
 
-#: Canonical parameter -> unit.
-PARAMETER_UNITS = {
-    "tau": "s",
-    "sprung_mass": "kg",
-    "unsprung_mass": "kg",
-    "suspension_stiffness": "N/m",
-    "tire_stiffness": "N/m",
-    "base_damping": "N*s/m",
-    "adjustable_damping": "N*s/m",
-}
-#: Accepted short names (paper symbols) -> canonical parameter.
-PARAMETER_ALIASES = {
-    "cr": "adjustable_damping",
-    "c_r": "adjustable_damping",
-    "m2": "sprung_mass",
-    "m1": "unsprung_mass",
-    "k2": "suspension_stiffness",
-    "k1": "tire_stiffness",
-    "c2": "base_damping",
-    "delay": "tau",
-}
-#: Control-law parameters (:mod:`delaysusp.simulation.laws`), accepted with ``control=True``.
-CONTROL_PARAMETER_UNITS = {
-    "gain": "N*s/m",
-    "sky_gain": "N*s/m",
-    "ground_gain": "N*s/m",
-    "alpha": "1",
-    "c_min": "N*s/m",
-    "c_max": "N*s/m",
-}
-_CONTROL_ALIASES = {"csky": "sky_gain", "cgnd": "ground_gain", "cmin": "c_min", "cmax": "c_max"}
-_POSITIVE = {"sprung_mass", "unsprung_mass", "suspension_stiffness", "tire_stiffness"}
 _MAX_COUNT = 100_000
-assert set(PARAMETER_UNITS) == {"tau"} | {f.name for f in fields(QuarterCar)}
-
-
-def canonical_parameter(name: str, *, control: bool = False) -> str:
-    """Canonical parameter for a name or alias (``cr`` -> ``adjustable_damping``).
-
-    With ``control=True`` the control-law parameters of
-    :data:`CONTROL_PARAMETER_UNITS` (aliases ``csky``, ``cgnd``, ``cmin``, ``cmax``) are known too.
-
-    Raises
-    ------
-    ValueError
-        Unknown name; the message lists the accepted ones.
-    """
-    key = name.strip().lower().replace("-", "_")
-    if key in PARAMETER_UNITS:
-        return key
-    if key in PARAMETER_ALIASES:
-        return PARAMETER_ALIASES[key]
-    extra: list[str] = []
-    if control:
-        if key in CONTROL_PARAMETER_UNITS:
-            return key
-        if key in _CONTROL_ALIASES:
-            return _CONTROL_ALIASES[key]
-        extra = sorted(CONTROL_PARAMETER_UNITS) + sorted(_CONTROL_ALIASES)
-    known = ", ".join(sorted(PARAMETER_UNITS) + sorted(PARAMETER_ALIASES) + extra)
-    raise ValueError(f"unknown parameter {name!r}; known: {known}")
 
 
 @dataclass(frozen=True)
@@ -121,7 +68,7 @@ class Axis:
     @property
     def unit(self) -> str:
         """SI unit of the parameter."""
-        return PARAMETER_UNITS.get(self.parameter) or CONTROL_PARAMETER_UNITS[self.parameter]
+        return parameter(self.parameter).unit
 
     @property
     def label(self) -> str:
@@ -182,7 +129,7 @@ def parse_axis(spec: str, *, control: bool = False) -> Axis:
     name, start_t, stop_t, count_t = (p.strip() for p in parts)
     if not name:
         raise ValueError(f"axis {spec!r}: empty parameter name")
-    parameter = canonical_parameter(name, control=control)
+    canonical = canonical_parameter(name, control=control)
     start = _number(start_t, "START", spec)
     stop = _number(stop_t, "STOP", spec)
     try:
@@ -197,10 +144,7 @@ def parse_axis(spec: str, *, control: bool = False) -> Axis:
         raise ValueError(f"axis {spec!r}: START == STOP needs COUNT = 1")
     if count == 1 and start != stop:
         raise ValueError(f"axis {spec!r}: COUNT = 1 needs START == STOP")
-    low = min(start, stop)
-    if parameter in _POSITIVE and low <= 0:
-        raise ValueError(f"axis {spec!r}: {parameter} must be > 0 [{PARAMETER_UNITS[parameter]}]")
-    if parameter not in _POSITIVE and low < 0:
-        unit = PARAMETER_UNITS.get(parameter) or CONTROL_PARAMETER_UNITS[parameter]
-        raise ValueError(f"axis {spec!r}: {parameter} must be >= 0 [{unit}]")
-    return Axis(name=name, parameter=parameter, start=start, stop=stop, count=count)
+    par = parameter(canonical)
+    if not par.admits(min(start, stop)):
+        raise ValueError(f"axis {spec!r}: {canonical} must be {par.bound} [{par.unit}]")
+    return Axis(name=name, parameter=canonical, start=start, stop=stop, count=count)
