@@ -5,17 +5,10 @@ from __future__ import annotations
 import argparse
 import sys
 
-from .._util.fileio import atomic_write_text
 from ..analysis.chart import stability_chart
 from ..model.axes import parse_axis
-from .common import (
-    CliError,
-    add_model_options,
-    add_output_options,
-    model_from_args,
-    number,
-    print_json,
-)
+from .common import CliError, number, print_json, write_figure, write_text
+from .options import add_model_options, add_output_options, add_tau_option, model_from_args
 from .progress import progress_bar
 
 NAME = "chart"
@@ -30,12 +23,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--y", required=True, metavar="NAME:START:STOP:COUNT", help="y axis, e.g. tau:0:0.3:301"
     )
-    parser.add_argument(
-        "--tau",
-        type=number(minimum=0, unit="s"),
-        default=None,
-        help="fixed delay [s] when neither axis is tau",
-    )
+    add_tau_option(parser, "fixed delay [s] when neither axis is tau", default=None)
     parser.add_argument("--out", metavar="FIG.png", help="write the chart figure")
     parser.add_argument("--csv", metavar="FILE.csv", help="write the grid: x, y, unstable_roots")
     parser.add_argument(
@@ -62,19 +50,11 @@ def run(args: argparse.Namespace) -> int:
     except ValueError as exc:
         raise CliError(str(exc)) from None
     if args.csv:
-        try:
-            atomic_write_text(args.csv, chart.to_csv())
-        except OSError as exc:
-            raise CliError(f"cannot write {args.csv}: {exc}") from None
+        write_text(args.csv, chart.to_csv())
     if args.out:
-        from ..plotting import save_figure
         from ..plotting.chart import plot_stability_chart
 
-        fig, _ = plot_stability_chart(chart)
-        try:
-            save_figure(fig, args.out)
-        except (OSError, ValueError) as exc:
-            raise CliError(f"cannot write {args.out}: {exc}") from None
+        write_figure(plot_stability_chart(chart)[0], args.out)
     for c in chart.spot_check_mismatches:
         print(
             f"delaysusp chart: warning: spot check at ({c.x:g}, {c.y:g}): analytic "

@@ -1,27 +1,31 @@
-"""Pieces every subcommand shares: model options, config files, number parsing, output."""
+"""Pieces every subcommand shares: errors, number parsing, config files, output files.
+
+The option builders themselves are in :mod:`delaysusp.cli.options`.
+"""
 
 from __future__ import annotations
 
 import argparse
 import json
 import math
+import re
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
+from pathlib import Path
 from typing import Any
 
 from .._util.jsonclean import clean_json
-from ..model.quarter_car import PAPER_TABLE2, QuarterCar
 from .config import MODEL_KEYS, ConfigError, load_config
 
 __all__ = [
     "CliError",
     "Parser",
     "number",
-    "add_model_options",
-    "add_output_options",
     "apply_config",
-    "model_from_args",
     "print_json",
+    "with_flags",
+    "write_text",
+    "write_figure",
 ]
 
 
@@ -73,72 +77,6 @@ def number(
     return convert
 
 
-# flag, QuarterCar field, converter, help
-_MODEL_OPTIONS = (
-    (
-        "--sprung-mass",
-        "sprung_mass",
-        number(minimum=0, exclusive=True, unit="kg"),
-        "body mass m2 [kg]",
-    ),
-    (
-        "--unsprung-mass",
-        "unsprung_mass",
-        number(minimum=0, exclusive=True, unit="kg"),
-        "wheel mass m1 [kg]",
-    ),
-    (
-        "--suspension-stiffness",
-        "suspension_stiffness",
-        number(minimum=0, exclusive=True, unit="N/m"),
-        "suspension spring rate k2 [N/m]",
-    ),
-    (
-        "--tire-stiffness",
-        "tire_stiffness",
-        number(minimum=0, exclusive=True, unit="N/m"),
-        "tire stiffness k1 [N/m]",
-    ),
-    (
-        "--base-damping",
-        "base_damping",
-        number(minimum=0, unit="N*s/m"),
-        "instantaneous base damping c2 [N*s/m]",
-    ),
-    (
-        "--cr",
-        "adjustable_damping",
-        number(minimum=0, unit="N*s/m"),
-        "adjustable (delayed) damping c_r [N*s/m]",
-    ),
-)
-
-
-def add_model_options(parser: argparse.ArgumentParser) -> None:
-    """The quarter-car options shared by every subcommand, plus ``--config``."""
-    group = parser.add_argument_group("model (defaults: the paper's Table 2, c_r = 800 N*s/m)")
-    for flag, name, convert, text in _MODEL_OPTIONS:
-        group.add_argument(
-            flag,
-            dest=name,
-            type=convert,
-            default=getattr(PAPER_TABLE2, name),
-            help=f"{text} (default: %(default)g)",
-        )
-    group.add_argument(
-        "--config",
-        metavar="FILE.toml",
-        help="TOML file: [model] and [<command>] tables; flags override it",
-    )
-
-
-def add_output_options(parser: argparse.ArgumentParser, *, progress: bool = False) -> None:
-    """``--json`` and (for long jobs) ``--quiet``."""
-    parser.add_argument("--json", action="store_true", help="print one JSON object")
-    if progress:
-        parser.add_argument("--quiet", action="store_true", help="no progress bar on stderr")
-
-
 def apply_config(parser: argparse.ArgumentParser, argv: list[str], command: str) -> None:
     """Load ``--config`` (if given) and set its values as the parser's defaults.
 
@@ -178,15 +116,40 @@ def apply_config(parser: argparse.ArgumentParser, argv: list[str], command: str)
     parser.set_defaults(**defaults)
 
 
-def model_from_args(args: argparse.Namespace) -> QuarterCar:
-    """Build the quarter car from parsed options."""
-    try:
-        return QuarterCar(**{name: getattr(args, name) for name in MODEL_KEYS})
-    except ValueError as exc:
-        raise CliError(str(exc)) from None
-
-
 def print_json(obj: Any) -> None:
     """Print exactly one JSON object to stdout."""
     json.dump(clean_json(obj), sys.stdout, indent=2, allow_nan=False)
     sys.stdout.write("\n")
+
+
+def with_flags(exc: Exception, flags: Mapping[str, str]) -> CliError:
+    """The library's message as a CLI error, its parameter names spelled as flags.
+
+    The library names its parameters (``raise sample_rate``); the user typed
+    flags (``--sample-rate``). ``flags`` maps the one to the other, for the
+    parameters a command passes on from its flags.
+    """
+    text = str(exc)
+    for name, flag in flags.items():
+        text = re.sub(rf"(?<![\w-]){re.escape(name)}(?![\w-])", flag, text)
+    return CliError(text)
+
+
+def write_text(path: str | Path, text: str) -> None:
+    """Atomically write an output file; a failure is one line of error (exit 2)."""
+    from .._util.fileio import atomic_write_text
+
+    try:
+        atomic_write_text(path, text)
+    except OSError as exc:
+        raise CliError(f"cannot write {path}: {exc.strerror or exc}") from None
+
+
+def write_figure(fig, path: str | Path, *, dpi: int = 130) -> None:
+    """:func:`delaysusp.plotting.save_figure`; an unwritable path or format is one line (exit 2)."""
+    from ..plotting import save_figure as save
+
+    try:
+        save(fig, path, dpi=dpi)
+    except (OSError, ValueError) as exc:
+        raise CliError(f"cannot write {path}: {exc}") from None

@@ -18,15 +18,14 @@ from ..simulation.laws import (
     make_law,
     simulate_law,
 )
-from .common import (
-    CliError,
+from .common import CliError, number, print_json
+from .options import (
     add_model_options,
     add_output_options,
+    add_road_options,
     model_from_args,
-    number,
-    print_json,
+    road_from_args,
 )
-from .simulate_cmd import add_road_options, road_from_args
 
 __all__ = ["NAME", "HELP", "configure", "run", "add_law_options", "law_from_args"]
 

@@ -8,16 +8,15 @@ import numpy as np
 
 from ..simulation.laws import ConstantDamping, OnOffSkyhook
 from ..studies.design import DesignConstraints, comfort_vs_delay, design, pareto_front
-from .common import (
-    CliError,
+from .common import CliError, number, print_json
+from .control_cmd import add_law_options, law_from_args
+from .options import (
     add_model_options,
     add_output_options,
+    add_road_options,
     model_from_args,
-    number,
-    print_json,
+    road_from_args,
 )
-from .control_cmd import add_law_options, law_from_args
-from .simulate_cmd import add_road_options, road_from_args
 
 __all__ = ["NAME", "HELP", "configure", "run"]
 

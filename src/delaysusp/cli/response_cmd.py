@@ -12,61 +12,41 @@ from ..analysis.response import (
     quarter_car_frequency_response,
 )
 from ..analysis.stability import quarter_car_stability
+from ..model.outputs import OUTPUT_NAMES, OUTPUTS, ROAD
 from ..model.roads import KMH, ISO8608Road
-from .common import (
-    CliError,
+from .common import CliError, print_json, write_figure
+from .options import (
+    add_frequency_option,
+    add_iso_class_option,
     add_model_options,
     add_output_options,
+    add_speed_option,
+    add_tau_option,
     model_from_args,
-    number,
-    print_json,
 )
-from .simulate_cmd import _parse_taus
 
 NAME = "response"
 HELP = "exact frequency response H(i w) from road to body acceleration, travel and tire load"
 
-OUTPUTS = ("body_acceleration", "suspension_travel", "tire_load")
-
-
-def _frequencies(text: str) -> list[float]:
-    conv = number(minimum=0, unit="Hz")
-    values = [conv(s) for s in str(text).split(",") if s.strip()]
-    if not values:
-        raise argparse.ArgumentTypeError("no frequency given; allowed: numbers >= 0 [Hz]")
-    return values
+#: Gain units: each output's unit per unit of road displacement.
+GAIN_UNITS = {
+    q.name: (f"({q.unit})" if "/" in q.unit else q.unit) + f"/{ROAD.unit}" for q in OUTPUTS
+}
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
     add_model_options(parser)
-    parser.add_argument(
-        "--tau",
-        type=_parse_taus,
-        default=[0.0],
-        help="delay tau [s], or a comma-separated list (default: 0)",
-    )
-    parser.add_argument(
-        "--freq",
-        type=_frequencies,
-        default=None,
-        help="frequencies [Hz], comma-separated (default: 0.1-100 Hz, 400 log points)",
+    add_tau_option(parser, "delay tau [s], or a comma-separated list (default: 0)", many=True)
+    add_frequency_option(
+        parser, "frequencies [Hz], comma-separated (default: 0.1-100 Hz, 400 log points)"
     )
     parser.add_argument(
         "--plot", metavar="FIG.png", help="Bode-style gains, crossing frequencies marked"
     )
     g = parser.add_argument_group("ride comfort on an ISO 8608 road (from the exact response)")
-    g.add_argument(
-        "--iso-class",
-        choices=tuple("ABCDEFGH"),
-        type=str.upper,
-        default="C",
-        help="road class for the W_k-weighted comfort figure (default: %(default)s)",
-    )
-    g.add_argument(
-        "--speed",
-        type=number(minimum=0, exclusive=True, unit="km/h"),
-        default=50.0,
-        help="vehicle speed [km/h] for the comfort figure (default: %(default)g)",
+    add_iso_class_option(g, "road class for the W_k-weighted comfort figure (default: %(default)s)")
+    add_speed_option(
+        g, "vehicle speed [km/h] for the comfort figure (default: %(default)g)", default=50.0
     )
     add_output_options(parser)
 
@@ -79,24 +59,19 @@ def run(args: argparse.Namespace) -> int:
         responses: list[FrequencyResponse] = [
             quarter_car_frequency_response(car, tau, freqs) for tau in taus
         ]
-        road = ISO8608Road(args.iso_class, args.speed * KMH, 0)
+        road = ISO8608Road(args.iso_class, speed_m_s=args.speed * KMH, seed=0)
     except ValueError as exc:
         raise CliError(str(exc)) from None
     analysis = quarter_car_stability(car, max(max(taus), 1e-6))
     crossings_hz = sorted(c.frequency_hz for c in analysis.crossings)
     comfort = [iso8608_weighted_rms(car, fr.tau, road) if fr.stable else None for fr in responses]
     if args.plot:
-        from ..plotting import save_figure
         from ..plotting.timefreq import plot_frequency_response
 
         dense = [
             quarter_car_frequency_response(car, tau, np.geomspace(0.1, 100, 800)) for tau in taus
         ]
-        fig, _ = plot_frequency_response(dense, crossings_hz=crossings_hz)
-        try:
-            save_figure(fig, args.plot)
-        except (OSError, ValueError) as exc:
-            raise CliError(f"cannot write {args.plot}: {exc}") from None
+        write_figure(plot_frequency_response(dense, crossings_hz=crossings_hz)[0], args.plot)
     per_delay = []
     for fr, aw in zip(responses, comfort, strict=True):
         item = fr.to_dict()
@@ -107,14 +82,10 @@ def run(args: argparse.Namespace) -> int:
         out = {
             "model": car.to_dict(),
             "frequencies_hz": first["frequencies_hz"],
-            **{name: first[name] for name in OUTPUTS},
+            **{name: first[name] for name in OUTPUT_NAMES},
             "tau": first["tau"],
             "stable": first["stable"],
-            "units": {
-                "body_acceleration": "(m/s^2)/m",
-                "suspension_travel": "m/m",
-                "tire_load": "N/m",
-            },
+            "units": dict(GAIN_UNITS),
             "crossing_frequencies_hz": crossings_hz,
             "comfort_road": road.to_dict(),
             "per_delay": per_delay,
@@ -125,6 +96,7 @@ def run(args: argparse.Namespace) -> int:
         f"Exact frequency response, c_r = {car.adjustable_damping:g} N*s/m "
         "(road displacement to output)"
     )
+    acc, travel, load = OUTPUT_NAMES
     for fr, aw in zip(responses, comfort, strict=True):
         state = "stable" if fr.stable else "UNSTABLE: not a steady state"
         print(f"\n  tau = {fr.tau:g} s ({state})")
@@ -133,8 +105,8 @@ def run(args: argparse.Namespace) -> int:
             if args.freq is None and k % 40:
                 continue
             print(
-                f"    {f:<8.4g}  {fr.gain(OUTPUTS[0])[k]:20.6g}  {fr.gain(OUTPUTS[1])[k]:16.6g}"
-                f"  {fr.gain(OUTPUTS[2])[k]:19.6g}"
+                f"    {f:<8.4g}  {fr.gain(acc)[k]:20.6g}  {fr.gain(travel)[k]:16.6g}"
+                f"  {fr.gain(load)[k]:19.6g}"
             )
         if aw is not None:
             print(

@@ -5,18 +5,11 @@ from __future__ import annotations
 import argparse
 import math
 
-from .._util.fileio import atomic_write_text
 from ..analysis.roots import CharacteristicRoots, characteristic_roots
 from ..model.axes import parse_axis
 from ..model.quarter_car import quarter_car_dde
-from .common import (
-    CliError,
-    add_model_options,
-    add_output_options,
-    model_from_args,
-    number,
-    print_json,
-)
+from .common import CliError, number, print_json, write_figure, write_text
+from .options import add_model_options, add_output_options, add_tau_option, model_from_args
 from .progress import progress_bar
 
 NAME = "roots"
@@ -25,12 +18,7 @@ HELP = "rightmost characteristic roots (spectral collocation + Newton) at a dela
 
 def configure(parser: argparse.ArgumentParser) -> None:
     add_model_options(parser)
-    parser.add_argument(
-        "--tau",
-        type=number(minimum=0, unit="s"),
-        default=0.0,
-        help="delay [s] (default: %(default)g)",
-    )
+    add_tau_option(parser, "delay [s] (default: %(default)g)")
     parser.add_argument(
         "--count",
         type=number(minimum=1, integer=True),
@@ -74,6 +62,20 @@ def format_table(result: CharacteristicRoots, cr: float) -> str:
     return "\n".join(lines)
 
 
+def locus_csv(locus) -> str:
+    """The locus as CSV: ``tau_s``, ``spectral_abscissa_1_s``, then each root's re and im."""
+    head = ["tau_s", "spectral_abscissa_1_s"]
+    for j in range(locus.roots.shape[1]):
+        head += [f"root{j}_re_1_s", f"root{j}_im_rad_s"]
+    rows = [",".join(head)]
+    for t, a, row in zip(locus.taus, locus.spectral_abscissa, locus.roots, strict=True):
+        vals = [f"{t:.12g}", f"{a:.12g}"]
+        for r in row:
+            vals += [f"{r.real:.12g}", f"{r.imag:.12g}"]
+        rows.append(",".join(vals))
+    return "\n".join(rows) + "\n"
+
+
 def _run_locus(args, car) -> int:
     from ..analysis.stability import quarter_car_stability
 
@@ -90,21 +92,11 @@ def _run_locus(args, car) -> int:
     tmax = max(axis.start, axis.stop)
     analysis = quarter_car_stability(car, tmax) if tmax > 0 else None
     if args.csv:
-        head = ["tau_s", "spectral_abscissa_1_s"]
-        for j in range(locus.roots.shape[1]):
-            head += [f"root{j}_re_1_s", f"root{j}_im_rad_s"]
-        rows = [",".join(head)]
-        for t, a, row in zip(locus.taus, locus.spectral_abscissa, locus.roots, strict=True):
-            vals = [f"{t:.12g}", f"{a:.12g}"]
-            for r in row:
-                vals += [f"{r.real:.12g}", f"{r.imag:.12g}"]
-            rows.append(",".join(vals))
-        atomic_write_text(args.csv, "\n".join(rows) + "\n")
+        write_text(args.csv, locus_csv(locus))
     if args.out:
         from ..plotting.roots import plot_spectral_abscissa
 
-        fig, _ = plot_spectral_abscissa(locus, analysis)
-        _save(fig, args.out)
+        write_figure(plot_spectral_abscissa(locus, analysis)[0], args.out, dpi=120)
     out = {
         "model": car.to_dict(),
         "locus": locus.to_dict(),
@@ -126,15 +118,6 @@ def _run_locus(args, car) -> int:
     return 0
 
 
-def _save(fig, path: str) -> None:
-    from ..plotting import save_figure
-
-    try:
-        save_figure(fig, path, dpi=120)
-    except (OSError, ValueError) as exc:
-        raise CliError(f"cannot write {path}: {exc}") from None
-
-
 def run(args: argparse.Namespace) -> int:
     car = model_from_args(args)
     if args.locus:
@@ -145,8 +128,7 @@ def run(args: argparse.Namespace) -> int:
     if args.out:
         from ..plotting.roots import plot_roots
 
-        fig, _ = plot_roots(result)
-        _save(fig, args.out)
+        write_figure(plot_roots(result)[0], args.out, dpi=120)
     if args.json:
         print_json({"model": car.to_dict(), **result.to_dict()})
     else:

@@ -1,9 +1,4 @@
-"""``delaysusp simulate``: time response of the delayed quarter car over a road.
-
-:func:`add_road_options` / :func:`road_from_args` and
-:func:`add_simulation_options` / :func:`taus_from_args` are shared with the
-other time-domain commands.
-"""
+"""``delaysusp simulate``: time response of the delayed quarter car over a road."""
 
 from __future__ import annotations
 
@@ -11,218 +6,26 @@ import argparse
 import io
 import math
 
-from .._util.fileio import atomic_write_text
 from .._util.progress import track
 from ..model.outputs import SIGNALS
-from ..model.roads import (
-    KMH,
-    ISO8608Road,
-    ProfileRoad,
-    Road,
-    SineRoad,
-    SpeedBump,
-    StepRoad,
-    SweptSineRoad,
-)
-from ..simulation.integrate import DEFAULT_STATE_BOUND
 from ..simulation.simulate import SimulationResult, simulate
-from .common import (
-    CliError,
+from .common import print_json, with_flags, write_figure, write_text
+from .options import (
+    SIMULATION_FLAGS,
     add_model_options,
     add_output_options,
+    add_road_options,
+    add_simulation_options,
     model_from_args,
-    number,
-    print_json,
+    road_from_args,
+    taus_from_args,
 )
 from .progress import progress_bar
 
-__all__ = [
-    "NAME",
-    "HELP",
-    "configure",
-    "run",
-    "add_road_options",
-    "road_from_args",
-    "add_simulation_options",
-    "taus_from_args",
-    "write_series_csv",
-]
+__all__ = ["NAME", "HELP", "configure", "run", "series_csv", "format_summary"]
 
 NAME = "simulate"
 HELP = "time response over a road (speed bump, ISO 8608, step, sine, sweep, CSV profile)"
-
-ROADS = ("bump", "iso8608", "step", "sine", "sweep", "csv")
-#: Default speed per road [km/h] when ``--speed`` is not given.
-DEFAULT_SPEED_KMH = {"bump": 10.0, "iso8608": 50.0, "csv": 36.0}
-
-
-def add_road_options(parser: argparse.ArgumentParser) -> None:
-    """``--road`` and the options of each road kind."""
-    g = parser.add_argument_group("road")
-    g.add_argument("--road", choices=ROADS, default="bump", help="road input (default: bump)")
-    g.add_argument(
-        "--speed",
-        type=number(minimum=0, exclusive=True, unit="km/h"),
-        default=None,
-        help="vehicle speed [km/h] (default: 10 for bump, 50 for iso8608, 36 for csv)",
-    )
-    g.add_argument(
-        "--bump-height",
-        type=number(minimum=0, unit="m"),
-        default=SpeedBump.height,
-        help="bump height h [m] (eq. 39; default: %(default)g)",
-    )
-    g.add_argument(
-        "--bump-length",
-        type=number(minimum=0, exclusive=True, unit="m"),
-        default=SpeedBump.length,
-        help="bump length L [m] (eq. 39; default: %(default)g)",
-    )
-    g.add_argument(
-        "--bump-start",
-        type=number(minimum=0, unit="s"),
-        default=SpeedBump.start,
-        help="time the tire reaches the bump [s] (default: %(default)g)",
-    )
-    g.add_argument(
-        "--iso-class",
-        choices=tuple("ABCDEFGH"),
-        type=str.upper,
-        default="C",
-        help="ISO 8608 road class (default: %(default)s)",
-    )
-    g.add_argument(
-        "--seed",
-        type=number(minimum=0, integer=True),
-        default=0,
-        help="random seed of the ISO 8608 road (default: %(default)s)",
-    )
-    g.add_argument(
-        "--step-height", type=number(unit="m"), default=0.01, help="step height [m] (default: 0.01)"
-    )
-    g.add_argument(
-        "--start",
-        type=number(minimum=0, unit="s"),
-        default=0.25,
-        help="start time of step/sine/sweep/csv inputs [s] (default: %(default)g)",
-    )
-    g.add_argument(
-        "--amplitude",
-        type=number(unit="m"),
-        default=0.01,
-        help="sine/sweep amplitude [m] (default: %(default)g)",
-    )
-    g.add_argument(
-        "--frequency",
-        type=number(minimum=0, exclusive=True, unit="Hz"),
-        default=1.0,
-        help="sine frequency [Hz] (default: %(default)g)",
-    )
-    g.add_argument(
-        "--f-start",
-        type=number(minimum=0, exclusive=True, unit="Hz"),
-        default=0.5,
-        help="sweep start frequency [Hz] (default: %(default)g)",
-    )
-    g.add_argument(
-        "--f-end",
-        type=number(minimum=0, exclusive=True, unit="Hz"),
-        default=20.0,
-        help="sweep end frequency [Hz] (default: %(default)g)",
-    )
-    g.add_argument(
-        "--sweep-time",
-        type=number(minimum=0, exclusive=True, unit="s"),
-        default=None,
-        help="sweep duration [s] (default: the simulated duration minus --start)",
-    )
-    g.add_argument(
-        "--profile",
-        metavar="FILE.csv",
-        help="road profile for --road csv: rows 'distance_m,height_m'",
-    )
-
-
-def _parse_taus(text) -> list[float]:
-    if isinstance(text, (int, float)) and not isinstance(text, bool):
-        items = [text]
-    elif isinstance(text, list):
-        items = text
-    else:
-        items = [s for s in str(text).split(",") if s.strip()]
-    conv = number(minimum=0, unit="s")
-    taus = [conv(s) for s in items]
-    if not taus:
-        raise argparse.ArgumentTypeError(
-            "no delay given; allowed: numbers >= 0 [s], comma-separated"
-        )
-    return taus
-
-
-def add_simulation_options(parser: argparse.ArgumentParser, *, tau_list: bool = True) -> None:
-    """``--tau`` (a list when ``tau_list``), ``--duration``, ``--dt``, ``--state-bound``."""
-    g = parser.add_argument_group("simulation")
-    g.add_argument(
-        "--tau",
-        type=_parse_taus if tau_list else number(minimum=0, unit="s"),
-        default=[0.0] if tau_list else 0.0,
-        help="damper delay tau [s]"
-        + (", or a comma-separated list (one figure)" if tau_list else "")
-        + " (default: 0)",
-    )
-    g.add_argument(
-        "--duration",
-        type=number(minimum=0, exclusive=True, unit="s"),
-        default=10.0,
-        help="simulated time and RMS window [s] (default: %(default)g)",
-    )
-    g.add_argument(
-        "--dt",
-        type=number(minimum=0, exclusive=True, unit="s"),
-        default=None,
-        help="integration step [s] (default: from the fastest mode, duration and tau)",
-    )
-    g.add_argument(
-        "--state-bound",
-        type=number(minimum=0, exclusive=True),
-        default=DEFAULT_STATE_BOUND,
-        help="stop as diverged when a state exceeds this [m, m/s] (default: %(default)g)",
-    )
-
-
-def taus_from_args(args: argparse.Namespace) -> list[float]:
-    """The delays [s] as a list."""
-    return list(args.tau) if isinstance(args.tau, list) else [float(args.tau)]
-
-
-def road_from_args(args: argparse.Namespace) -> Road:
-    """Build the road from parsed options (speed converted from km/h to m/s)."""
-    kind = args.road
-    kmh = args.speed if args.speed is not None else DEFAULT_SPEED_KMH.get(kind, 10.0)
-    v = kmh * KMH
-    try:
-        if kind == "bump":
-            return SpeedBump(args.bump_height, args.bump_length, v, args.bump_start)
-        if kind == "iso8608":
-            return ISO8608Road(args.iso_class, v, int(args.seed))
-        if kind == "step":
-            return StepRoad(args.step_height, args.start)
-        if kind == "sine":
-            return SineRoad(args.amplitude, args.frequency, args.start)
-        if kind == "sweep":
-            sweep_time = args.sweep_time
-            if sweep_time is None:
-                sweep_time = args.duration - args.start
-                if sweep_time <= 0:
-                    raise ValueError("--start must be before the end of --duration")
-            return SweptSineRoad(args.amplitude, args.f_start, args.f_end, sweep_time, args.start)
-        if kind == "csv":
-            if not args.profile:
-                raise ValueError("--road csv needs --profile FILE.csv")
-            return ProfileRoad.from_csv(args.profile, v, start=args.start)
-    except ValueError as exc:
-        raise CliError(str(exc)) from None
-    raise CliError(f"unknown road {kind!r}")  # pragma: no cover - argparse choices
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
@@ -236,8 +39,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
     add_output_options(parser, progress=True)
 
 
-def write_series_csv(path, results: list[SimulationResult]) -> None:
-    """Atomically write ``t_s`` and every signal with its unit; one column set per delay.
+def series_csv(results: list[SimulationResult]) -> str:
+    """CSV of ``t_s`` and every signal with its unit; one column set per delay.
 
     With several delays the columns get a ``_tau<value>s`` suffix; runs that
     diverged early leave their remaining cells empty.
@@ -257,7 +60,7 @@ def write_series_csv(path, results: list[SimulationResult]) -> None:
             for signal in SIGNALS:
                 row.append(repr(float(r.signals[signal.name][k])) if k < r.t.size else "")
         buf.write(",".join(row) + "\n")
-    atomic_write_text(path, buf.getvalue())
+    return buf.getvalue()
 
 
 def format_summary(results: list[SimulationResult]) -> str:
@@ -341,17 +144,14 @@ def run(args: argparse.Namespace) -> int:
                     )
                 )
             except ValueError as exc:
-                raise CliError(str(exc)) from None
+                raise with_flags(exc, SIMULATION_FLAGS) from None
     if args.out:
-        write_series_csv(args.out, results)
+        write_text(args.out, series_csv(results))
     if args.plot:
-        from ..plotting.timeseries import save_time_series
+        from ..plotting.timeseries import plot_time_series
 
-        save_time_series(
-            args.plot,
-            results,
-            title=f"c_r = {car.adjustable_damping:g} N*s/m, {road.to_dict()['kind']}",
-        )
+        title = f"c_r = {car.adjustable_damping:g} N*s/m, {road.to_dict()['kind']}"
+        write_figure(plot_time_series(results, title=title)[0], args.plot, dpi=120)
     if args.json:
         dicts = [r.to_dict() for r in results]
         for d, r in zip(dicts, results, strict=True):

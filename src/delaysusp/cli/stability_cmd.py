@@ -5,7 +5,8 @@ from __future__ import annotations
 import argparse
 
 from ..analysis.stability import StabilityAnalysis, quarter_car_stability
-from .common import add_model_options, add_output_options, model_from_args, number, print_json
+from .common import print_json
+from .options import add_model_options, add_output_options, add_tau_max_option, model_from_args
 
 NAME = "stability"
 HELP = "which c_r is stable for every delay, and every stable delay interval for a given c_r"
@@ -13,12 +14,7 @@ HELP = "which c_r is stable for every delay, and every stable delay interval for
 
 def configure(parser: argparse.ArgumentParser) -> None:
     add_model_options(parser)
-    parser.add_argument(
-        "--tau-max",
-        type=number(minimum=0, exclusive=True, unit="s"),
-        default=1.0,
-        help="largest delay analysed [s] (default: %(default)g)",
-    )
+    add_tau_max_option(parser, "largest delay analysed [s] (default: %(default)g)", default=1.0)
     add_output_options(parser)
 
 

@@ -7,19 +7,30 @@ import argparse
 from ..model.outputs import OUTPUT_NAMES
 from ..signals.timefreq import parse_bands
 from ..studies.timefreq import TimeFrequencyResult, time_frequency_study
-from .common import (
-    CliError,
+from .common import number, print_json, with_flags, write_figure
+from .options import (
+    SIMULATION_FLAGS,
     add_model_options,
     add_output_options,
+    add_road_options,
+    add_simulation_options,
     model_from_args,
-    number,
-    print_json,
+    road_from_args,
+    taus_from_args,
 )
 from .progress import progress_bar
-from .simulate_cmd import add_road_options, add_simulation_options, road_from_args, taus_from_args
 
 NAME = "timefreq"
 HELP = "spectrogram (STFT or wavelet) and band power of a simulated signal"
+
+#: Parameters of :func:`~delaysusp.studies.timefreq.time_frequency_study` -> their flags.
+FLAGS = {
+    **SIMULATION_FLAGS,
+    "sample_rate": "--sample-rate",
+    "segment_length": "--segment-length",
+    "hop": "--hop",
+    "window": "--window",
+}
 
 
 def _bands(text: str):
@@ -126,23 +137,18 @@ def run(args: argparse.Namespace) -> int:
                 progress=bar,
             )
     except ValueError as exc:
-        raise CliError(str(exc)) from None
-    if args.out or args.band_plot:
-        from ..plotting import save_figure
-        from ..plotting.timefreq import plot_band_power, plot_spectrograms
+        raise with_flags(exc, FLAGS) from None
+    if args.out:
+        from ..plotting.timefreq import plot_spectrograms
 
-        try:
-            if args.out:
-                fig, _ = plot_spectrograms(
-                    result.spectrogram_grid(), crossings_hz=result.crossings_hz
-                )
-                save_figure(fig, args.out)
-            if args.band_plot:
-                first = signals[0]
-                fig, _ = plot_band_power(result.band_power_by_tau(first), signal=first)
-                save_figure(fig, args.band_plot)
-        except (OSError, ValueError) as exc:
-            raise CliError(f"cannot write figure: {exc}") from None
+        grid = result.spectrogram_grid()
+        write_figure(plot_spectrograms(grid, crossings_hz=result.crossings_hz)[0], args.out)
+    if args.band_plot:
+        from ..plotting.timefreq import plot_band_power
+
+        first = signals[0]
+        fig, _ = plot_band_power(result.band_power_by_tau(first), signal=first)
+        write_figure(fig, args.band_plot)
     if args.json:
         print_json(result.to_dict())
     else:

@@ -1,0 +1,384 @@
+"""Option builders shared by the subcommands: each flag family is defined once, here.
+
+An ``add_*`` function adds options to a parser (or an argument group); a
+``*_from_args`` function turns the parsed values into the library's objects.
+Flags, defaults, metavars and help texts are a public interface (users'
+scripts call them), so a command passes the help text that is its own (e.g.
+what ``--duration`` means for it) and the builder supplies the rest: the flag,
+its converter and its bounds.
+
+========================  =====================================================
+model                     :func:`add_model_options`, :func:`model_from_args`
+``--json``, ``--quiet``   :func:`add_output_options`, :func:`add_quiet_option`
+``--tau``                 :func:`add_tau_option`, :func:`parse_taus`,
+                          :func:`taus_from_args`
+``--tau-max``             :func:`add_tau_max_option`
+``--duration``            :func:`add_duration_option`
+simulation                :func:`add_simulation_options` (``--tau``,
+                          ``--duration``, ``--dt``, ``--state-bound``)
+``--workers``             :func:`add_workers_option`, :func:`workers_from_args`
+``--freq``                :func:`add_frequency_option`, :func:`parse_frequencies`
+road                      :func:`add_road_options`, :func:`road_from_args`,
+                          :func:`add_speed_option`, :func:`add_iso_class_option`
+========================  =====================================================
+"""
+
+from __future__ import annotations
+
+import argparse
+from typing import TYPE_CHECKING, Any
+
+from ..model.parameters import CAR_PARAMETERS, DELAY
+from ..model.quarter_car import PAPER_TABLE2, QuarterCar
+from .common import CliError, number
+from .config import MODEL_KEYS
+
+if TYPE_CHECKING:
+    from ..model.roads import Road
+
+# The road and simulation modules are imported by the builders that need them, so that
+# commands without a road (stability, roots, chart) do not load them at start-up.
+
+__all__ = [
+    "add_model_options",
+    "model_from_args",
+    "add_output_options",
+    "add_quiet_option",
+    "parse_taus",
+    "add_tau_option",
+    "taus_from_args",
+    "add_tau_max_option",
+    "add_duration_option",
+    "add_simulation_options",
+    "SIMULATION_FLAGS",
+    "add_workers_option",
+    "workers_from_args",
+    "parse_frequencies",
+    "add_frequency_option",
+    "add_speed_option",
+    "add_iso_class_option",
+    "add_road_options",
+    "road_from_args",
+    "ROADS",
+    "DEFAULT_SPEED_KMH",
+]
+
+Target = argparse.ArgumentParser | argparse._ArgumentGroup  # noqa: SLF001 - argparse's group type
+
+# -- model -------------------------------------------------------------------------
+
+#: Flags not spelled like their parameter: ``--cr`` is the paper's c_r.
+_MODEL_FLAGS = {"adjustable_damping": "--cr"}
+
+
+def add_model_options(parser: argparse.ArgumentParser) -> None:
+    """One flag per quarter-car parameter (:mod:`delaysusp.model.parameters`), plus ``--config``."""
+    group = parser.add_argument_group(
+        f"model (defaults: the paper's Table 2, c_r = {PAPER_TABLE2.adjustable_damping:g} N*s/m)"
+    )
+    for p in CAR_PARAMETERS:
+        group.add_argument(
+            _MODEL_FLAGS.get(p.name, "--" + p.name.replace("_", "-")),
+            dest=p.name,
+            type=number(minimum=0, exclusive=p.positive, unit=p.unit),
+            default=getattr(PAPER_TABLE2, p.name),
+            help=f"{p.description} {p.symbol} [{p.unit}] (default: %(default)g)",
+        )
+    group.add_argument(
+        "--config",
+        metavar="FILE.toml",
+        help="TOML file: [model] and [<command>] tables; flags override it",
+    )
+
+
+def model_from_args(args: argparse.Namespace) -> QuarterCar:
+    """Build the quarter car from parsed options."""
+    try:
+        return QuarterCar(**{name: getattr(args, name) for name in MODEL_KEYS})
+    except ValueError as exc:
+        raise CliError(str(exc)) from None
+
+
+# -- output ------------------------------------------------------------------------
+
+
+def add_output_options(parser: argparse.ArgumentParser, *, progress: bool = False) -> None:
+    """``--json`` and (for long jobs, ``progress=True``) ``--quiet``."""
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    if progress:
+        add_quiet_option(parser)
+
+
+def add_quiet_option(parser: Target) -> None:
+    """``--quiet``: no progress bar (:func:`delaysusp.cli.progress.progress_bar`)."""
+    parser.add_argument("--quiet", action="store_true", help="no progress bar on stderr")
+
+
+# -- delay, duration, simulation ---------------------------------------------------
+
+_DELAY = number(minimum=0, exclusive=DELAY.positive, unit=DELAY.unit)
+
+
+def parse_taus(text: Any) -> list[float]:
+    """Delays [s] from ``0.02`` or ``0.024,0.025`` (or a number or list, from a config file)."""
+    if isinstance(text, (int, float)) and not isinstance(text, bool):
+        items = [text]
+    elif isinstance(text, list):
+        items = text
+    else:
+        items = [s for s in str(text).split(",") if s.strip()]
+    taus = [_DELAY(s) for s in items]
+    if not taus:
+        raise argparse.ArgumentTypeError(
+            "no delay given; allowed: numbers >= 0 [s], comma-separated"
+        )
+    return taus
+
+
+def add_tau_option(
+    target: Target, help: str, *, default: float | None = 0.0, many: bool = False
+) -> None:
+    """``--tau`` [s], >= 0; ``many=True``: a comma-separated list (parsed to a list)."""
+    target.add_argument(
+        "--tau",
+        type=parse_taus if many else _DELAY,
+        default=[default] if many else default,
+        help=help,
+    )
+
+
+def taus_from_args(args: argparse.Namespace) -> list[float]:
+    """The delays [s] as a list, whether ``--tau`` took one or many."""
+    return list(args.tau) if isinstance(args.tau, list) else [float(args.tau)]
+
+
+def add_tau_max_option(target: Target, help: str, *, default: float) -> None:
+    """``--tau-max`` [s], > 0: the delay range of a stability analysis."""
+    target.add_argument(
+        "--tau-max",
+        type=number(minimum=0, exclusive=True, unit=DELAY.unit),
+        default=default,
+        help=help,
+    )
+
+
+def add_duration_option(target: Target, help: str, *, default: float) -> None:
+    """``--duration`` [s], > 0: the simulated time."""
+    target.add_argument(
+        "--duration",
+        type=number(minimum=0, exclusive=True, unit="s"),
+        default=default,
+        help=help,
+    )
+
+
+#: Parameters of :func:`delaysusp.simulation.simulate.simulate` -> the flags that set them.
+SIMULATION_FLAGS = {"dt": "--dt", "duration": "--duration", "state_bound": "--state-bound"}
+
+
+def add_simulation_options(parser: argparse.ArgumentParser, *, tau_list: bool = True) -> None:
+    """``--tau`` (a list when ``tau_list``), ``--duration``, ``--dt``, ``--state-bound``."""
+    from ..simulation.integrate import DEFAULT_STATE_BOUND
+
+    g = parser.add_argument_group("simulation")
+    add_tau_option(
+        g,
+        "damper delay tau [s]"
+        + (", or a comma-separated list (one figure)" if tau_list else "")
+        + " (default: 0)",
+        many=tau_list,
+    )
+    add_duration_option(g, "simulated time and RMS window [s] (default: %(default)g)", default=10.0)
+    g.add_argument(
+        "--dt",
+        type=number(minimum=0, exclusive=True, unit="s"),
+        default=None,
+        help="integration step [s] (default: from the fastest mode, duration and tau)",
+    )
+    g.add_argument(
+        "--state-bound",
+        type=number(minimum=0, exclusive=True),
+        default=DEFAULT_STATE_BOUND,
+        help="stop as diverged when a state exceeds this [m, m/s] (default: %(default)g)",
+    )
+
+
+# -- workers -----------------------------------------------------------------------
+
+
+def add_workers_option(target: Target, help: str | None = None) -> None:
+    """``--workers``: an integer >= 1, default ``None`` (all cores)."""
+    target.add_argument("--workers", type=number(minimum=1, integer=True), default=None, help=help)
+
+
+def workers_from_args(args: argparse.Namespace) -> int | None:
+    """``--workers`` as an int (a config file may give 4.0), or None."""
+    return int(args.workers) if args.workers else None
+
+
+# -- frequencies -------------------------------------------------------------------
+
+
+def parse_frequencies(text: Any) -> list[float]:
+    """Frequencies [Hz], >= 0, from ``1,5,10``."""
+    conv = number(minimum=0, unit="Hz")
+    values = [conv(s) for s in str(text).split(",") if s.strip()]
+    if not values:
+        raise argparse.ArgumentTypeError("no frequency given; allowed: numbers >= 0 [Hz]")
+    return values
+
+
+def add_frequency_option(target: Target, help: str) -> None:
+    """``--freq``: comma-separated frequencies [Hz] (default ``None``: the command's grid)."""
+    target.add_argument("--freq", type=parse_frequencies, default=None, help=help)
+
+
+# -- road --------------------------------------------------------------------------
+
+ROADS = ("bump", "iso8608", "step", "sine", "sweep", "csv")
+#: Default speed per road [km/h] when ``--speed`` is not given (others: no speed).
+DEFAULT_SPEED_KMH = {"bump": 10.0, "iso8608": 50.0, "csv": 36.0}
+
+
+def add_speed_option(target: Target, help: str, *, default: float | None = None) -> None:
+    """``--speed`` [km/h], > 0 (:func:`road_from_args` converts to m/s with ``KMH``)."""
+    target.add_argument(
+        "--speed",
+        type=number(minimum=0, exclusive=True, unit="km/h"),
+        default=default,
+        help=help,
+    )
+
+
+def add_iso_class_option(target: Target, help: str) -> None:
+    """``--iso-class``: ISO 8608 road class A-H (either case), default C."""
+    target.add_argument(
+        "--iso-class", choices=tuple("ABCDEFGH"), type=str.upper, default="C", help=help
+    )
+
+
+def add_road_options(parser: argparse.ArgumentParser) -> None:
+    """``--road`` and the options of each road kind."""
+    from ..model.roads import SpeedBump
+
+    g = parser.add_argument_group("road")
+    g.add_argument("--road", choices=ROADS, default="bump", help="road input (default: bump)")
+    defaults = ", ".join(f"{kmh:g} for {kind}" for kind, kmh in DEFAULT_SPEED_KMH.items())
+    add_speed_option(g, f"vehicle speed [km/h] (default: {defaults})")
+    g.add_argument(
+        "--bump-height",
+        type=number(minimum=0, unit="m"),
+        default=SpeedBump.height,
+        help="bump height h [m] (eq. 39; default: %(default)g)",
+    )
+    g.add_argument(
+        "--bump-length",
+        type=number(minimum=0, exclusive=True, unit="m"),
+        default=SpeedBump.length,
+        help="bump length L [m] (eq. 39; default: %(default)g)",
+    )
+    g.add_argument(
+        "--bump-start",
+        type=number(minimum=0, unit="s"),
+        default=SpeedBump.start,
+        help="time the tire reaches the bump [s] (default: %(default)g)",
+    )
+    add_iso_class_option(g, "ISO 8608 road class (default: %(default)s)")
+    g.add_argument(
+        "--seed",
+        type=number(minimum=0, integer=True),
+        default=0,
+        help="random seed of the ISO 8608 road (default: %(default)s)",
+    )
+    g.add_argument(
+        "--step-height", type=number(unit="m"), default=0.01, help="step height [m] (default: 0.01)"
+    )
+    g.add_argument(
+        "--start",
+        type=number(minimum=0, unit="s"),
+        default=0.25,
+        help="start time of step/sine/sweep/csv inputs [s] (default: %(default)g)",
+    )
+    g.add_argument(
+        "--amplitude",
+        type=number(unit="m"),
+        default=0.01,
+        help="sine/sweep amplitude [m] (default: %(default)g)",
+    )
+    g.add_argument(
+        "--frequency",
+        type=number(minimum=0, exclusive=True, unit="Hz"),
+        default=1.0,
+        help="sine frequency [Hz] (default: %(default)g)",
+    )
+    g.add_argument(
+        "--f-start",
+        type=number(minimum=0, exclusive=True, unit="Hz"),
+        default=0.5,
+        help="sweep start frequency [Hz] (default: %(default)g)",
+    )
+    g.add_argument(
+        "--f-end",
+        type=number(minimum=0, exclusive=True, unit="Hz"),
+        default=20.0,
+        help="sweep end frequency [Hz] (default: %(default)g)",
+    )
+    g.add_argument(
+        "--sweep-time",
+        type=number(minimum=0, exclusive=True, unit="s"),
+        default=None,
+        help="sweep duration [s] (default: the simulated duration minus --start)",
+    )
+    g.add_argument(
+        "--profile",
+        metavar="FILE.csv",
+        help="road profile for --road csv: rows 'distance_m,height_m'",
+    )
+
+
+def road_from_args(args: argparse.Namespace) -> Road:
+    """Build the road from parsed options (``--speed`` [km/h] to ``speed_m_s`` [m/s])."""
+    from ..model.roads import (
+        KMH,
+        ISO8608Road,
+        ProfileRoad,
+        SineRoad,
+        SpeedBump,
+        StepRoad,
+        SweptSineRoad,
+    )
+
+    kind = args.road
+    kmh = args.speed if args.speed is not None else DEFAULT_SPEED_KMH.get(kind, 10.0)
+    v = kmh * KMH
+    try:
+        if kind == "bump":
+            return SpeedBump(
+                height=args.bump_height, length=args.bump_length, speed_m_s=v, start=args.bump_start
+            )
+        if kind == "iso8608":
+            return ISO8608Road(args.iso_class, speed_m_s=v, seed=int(args.seed))
+        if kind == "step":
+            return StepRoad(height=args.step_height, start=args.start)
+        if kind == "sine":
+            return SineRoad(amplitude=args.amplitude, frequency=args.frequency, start=args.start)
+        if kind == "sweep":
+            sweep_time = args.sweep_time
+            if sweep_time is None:
+                sweep_time = args.duration - args.start
+                if sweep_time <= 0:
+                    raise ValueError("--start must be before the end of --duration")
+            return SweptSineRoad(
+                amplitude=args.amplitude,
+                f_start=args.f_start,
+                f_end=args.f_end,
+                sweep_time=sweep_time,
+                start=args.start,
+            )
+        if kind == "csv":
+            if not args.profile:
+                raise ValueError("--road csv needs --profile FILE.csv")
+            return ProfileRoad.from_csv(args.profile, speed_m_s=v, start=args.start)
+    except ValueError as exc:
+        raise CliError(str(exc)) from None
+    raise CliError(f"unknown road {kind!r}")  # pragma: no cover - argparse choices
