@@ -4,6 +4,9 @@ Each subcommand lives in its own module exposing ``NAME``, ``HELP``,
 ``configure(parser)`` and ``run(args) -> int``. The CLI only parses and
 prints; the library computes. Only the module of the command being run is
 imported (start-up time matters to users who call the tool in loops).
+Options shared by several commands are built in :mod:`.options`. Figures are
+drawn with matplotlib's Agg backend, selected here for every command
+(:func:`.common.figures_to_files`), never by the library.
 """
 
 from __future__ import annotations
@@ -11,7 +14,7 @@ from __future__ import annotations
 import importlib
 import sys
 
-from .common import CliError, Parser, apply_config
+from .common import CliError, Parser, apply_config, figures_to_files
 
 __all__ = ["main", "COMMANDS", "command_module"]
 
@@ -66,7 +69,8 @@ def main(argv: list[str] | None = None) -> int:
         if args.command is None:
             parser.print_help(sys.stderr)
             return 2
-        return int(args._run(args) or 0)
+        with figures_to_files():
+            return int(args._run(args) or 0)
     except CliError as exc:
         print(f"{exc.prog}: error: {exc}", file=sys.stderr)
         return 2

@@ -1,4 +1,4 @@
-"""Pieces every subcommand shares: errors, number parsing, config files, output files.
+"""Pieces every subcommand shares: errors, number parsing, config files, output, figures.
 
 The option builders themselves are in :mod:`delaysusp.cli.options`.
 """
@@ -6,11 +6,13 @@ The option builders themselves are in :mod:`delaysusp.cli.options`.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
+import os
 import re
 import sys
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -26,6 +28,7 @@ __all__ = [
     "with_flags",
     "write_text",
     "write_figure",
+    "figures_to_files",
 ]
 
 
@@ -153,3 +156,29 @@ def write_figure(fig, path: str | Path, *, dpi: int = 130) -> None:
         save(fig, path, dpi=dpi)
     except (OSError, ValueError) as exc:
         raise CliError(f"cannot write {path}: {exc}") from None
+
+
+@contextlib.contextmanager
+def figures_to_files() -> Iterator[None]:
+    """Select matplotlib's Agg backend for the commands: figures go to files, no display needed.
+
+    The backend is the CLI's choice; the library (:mod:`delaysusp.plotting`)
+    selects none, so a notebook keeps its inline backend. Commands that draw
+    nothing do not import matplotlib (a third of a second): unless it is
+    already loaded, the choice travels in ``MPLBACKEND``, which matplotlib
+    reads when first imported, and the variable is restored afterwards.
+    """
+    matplotlib = sys.modules.get("matplotlib")
+    if matplotlib is not None:
+        matplotlib.use("Agg")
+        yield
+        return
+    before = os.environ.get("MPLBACKEND")
+    os.environ["MPLBACKEND"] = "Agg"
+    try:
+        yield
+    finally:
+        if before is None:
+            os.environ.pop("MPLBACKEND", None)
+        else:
+            os.environ["MPLBACKEND"] = before

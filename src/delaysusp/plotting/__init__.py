@@ -1,12 +1,14 @@
-"""Figures (matplotlib, Agg backend). The computing core never imports this package."""
+"""Figures (matplotlib). The computing core never imports this package.
+
+No backend is selected here: a library that calls ``matplotlib.use()`` takes a
+notebook off its inline backend. The CLI selects Agg for itself
+(:func:`delaysusp.cli.common.figures_to_files`); :func:`save_figure` writes a
+file with whatever backend is active, with or without a display.
+"""
 
 from __future__ import annotations
 
 from pathlib import Path
-
-import matplotlib
-
-matplotlib.use("Agg")
 
 __all__ = ["save_figure"]
 
