@@ -59,6 +59,19 @@ def test_parameter_names_become_flags_but_not_inside_words():
     )
 
 
+def test_the_library_names_the_parameter_and_the_cli_the_flag(capsys):
+    from delaysusp.model.quarter_car import PAPER_TABLE2
+    from delaysusp.model.roads import SpeedBump
+    from delaysusp.studies.timefreq import time_frequency_study
+
+    with pytest.raises(ValueError, match="raise sample_rate$") as info:
+        time_frequency_study(PAPER_TABLE2, [0.0], SpeedBump(), 1.0, bands=[(0.0, 150.0)])
+    assert "--" not in str(info.value)
+    assert main(["timefreq", "--duration", "1", "--quiet", "--bands", "0:150"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.rstrip().endswith("raise --sample-rate")
+
+
 @pytest.mark.parametrize(
     "argv",
     [

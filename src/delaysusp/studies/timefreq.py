@@ -200,7 +200,7 @@ def time_frequency_study(
             if max(hi for _, hi in chosen) > rate / 2 * (1 + 1e-9):
                 raise ValueError(
                     f"band up to {max(hi for _, hi in chosen):g} Hz exceeds the Nyquist "
-                    f"frequency {rate / 2:g} Hz of the analysis rate; raise --sample-rate"
+                    f"frequency {rate / 2:g} Hz of the analysis rate; raise sample_rate"
                 )
             items.append(
                 TimeFrequencyItem(
