@@ -12,6 +12,7 @@ import math
 import os
 import re
 import sys
+import tempfile
 from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
 from typing import Any
@@ -146,6 +147,37 @@ def write_text(path: str | Path, text: str) -> None:
         atomic_write_text(path, text)
     except OSError as exc:
         raise CliError(f"cannot write {path}: {exc.strerror or exc}") from None
+
+
+#: Figure formats matplotlib writes without extra packages.
+FIGURE_FORMATS = ("png", "pdf", "svg", "svgz", "eps", "ps", "jpg", "jpeg", "tif", "tiff", "webp")
+
+
+def check_writable(path: str | Path | None, *, figure: bool = False) -> None:
+    """Refuse, before any computation, an output that could not be written afterwards.
+
+    The nearest existing folder of ``path`` must be writable (and ``path``
+    itself, if it exists); a figure needs a known format suffix.
+    """
+    if path is None:
+        return
+    target = Path(path)
+    if figure and target.suffix.lower().lstrip(".") not in FIGURE_FORMATS:
+        raise CliError(
+            f"cannot write figure {path}: the suffix must be one of {', '.join(FIGURE_FORMATS)}"
+        )
+    if target.is_dir():
+        raise CliError(f"cannot write {path}: it is a directory")
+    if target.exists() and not os.access(target, os.W_OK):
+        raise CliError(f"cannot write {path}: permission denied")
+    folder = target.parent
+    while not folder.exists():
+        folder = folder.parent
+    try:  # a real probe: permission bits do not tell root (or /proc) the truth
+        with tempfile.TemporaryFile(dir=folder):
+            pass
+    except OSError as exc:
+        raise CliError(f"cannot write {path}: {exc.strerror or exc} in {folder}") from None
 
 
 def write_figure(fig, path: str | Path, *, dpi: int = 130) -> None:

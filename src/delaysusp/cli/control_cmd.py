@@ -1,6 +1,6 @@
 """``delaysusp control``: compare control laws under one delay (exact stability and ride).
 
-:func:`add_law_options` / :func:`law_from_args` are shared with ``sweep`` and ``design``.
+:func:`~delaysusp.cli.options.add_law_options` is shared with ``sweep`` and ``design``.
 """
 
 from __future__ import annotations
@@ -8,87 +8,30 @@ from __future__ import annotations
 import argparse
 from dataclasses import replace
 
+from .._util.progress import track
 from ..analysis.law_stability import law_stability, law_stability_chart
 from ..model.axes import parse_axis
-from ..model.control_laws import LAWS, ControlLaw, make_law
+from ..model.control_laws import LAWS, ControlLaw
 from ..simulation.simulate import simulate
-from .common import CliError, number, print_json
+from .common import CliError, print_json
 from .options import (
+    add_duration_option,
+    add_law_options,
     add_model_options,
     add_output_options,
     add_road_options,
+    add_tau_max_option,
+    add_tau_option,
+    law_from_args,
     model_from_args,
     road_from_args,
 )
+from .progress import progress_bar
 
-__all__ = ["NAME", "HELP", "configure", "run", "add_law_options", "law_from_args"]
+__all__ = ["NAME", "HELP", "configure", "run"]
 
 NAME = "control"
 HELP = "semi-active control laws under delay: exact stability windows, charts, ride comparison"
-
-
-def add_law_options(parser: argparse.ArgumentParser, *, allow_all: bool = False) -> None:
-    """``--law``, ``--gain``, ``--alpha``, ``--c-min``, ``--c-max``, ``--damper``."""
-    g = parser.add_argument_group("control law")
-    choices = (*LAWS, "all") if allow_all else tuple(LAWS)
-    g.add_argument(
-        "--law",
-        choices=choices,
-        default="all" if allow_all else "constant",
-        help="law through the delayed damper (default: %(default)s)",
-    )
-    g.add_argument(
-        "--gain",
-        type=number(minimum=0, unit="N*s/m"),
-        default=None,
-        help="the law's gain: c_r, c_sky, c_gnd, hybrid G, or c_max of on-off "
-        "[N*s/m] (default: --cr for constant, 2000 otherwise)",
-    )
-    g.add_argument(
-        "--alpha",
-        type=number(minimum=0),
-        default=None,
-        help="hybrid skyhook share, 0..1 (default 0.5)",
-    )
-    g.add_argument(
-        "--c-min",
-        type=number(minimum=0, unit="N*s/m"),
-        default=0.0,
-        help="damper minimum damping [N*s/m] (default: %(default)g)",
-    )
-    g.add_argument(
-        "--c-max",
-        type=number(minimum=0, unit="N*s/m"),
-        default=3000.0,
-        help="damper maximum damping [N*s/m] (default: %(default)g)",
-    )
-    g.add_argument(
-        "--damper",
-        choices=("ideal", "semiactive"),
-        default=None,
-        help="ideal delayed force (linear, the paper's model) or semi-active passive "
-        "band (default: ideal for constant, semiactive for the other laws)",
-    )
-
-
-def law_from_args(args: argparse.Namespace, name: str | None = None) -> ControlLaw:
-    """Build the law from parsed options (``name`` overrides ``--law``)."""
-    name = name or args.law
-    gain = args.gain
-    if gain is None and name == "constant":
-        gain = args.adjustable_damping
-    damper = args.damper or ("ideal" if name == "constant" else "semiactive")
-    try:
-        return make_law(
-            name,
-            gain,
-            alpha=args.alpha if name == "hybrid" else None,
-            c_min=args.c_min,
-            c_max=args.c_max,
-            semiactive=damper == "semiactive",
-        )
-    except ValueError as exc:
-        raise CliError(str(exc)) from None
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
@@ -96,23 +39,12 @@ def configure(parser: argparse.ArgumentParser) -> None:
     add_law_options(parser, allow_all=True)
     add_road_options(parser)
     g = parser.add_argument_group("analysis")
-    g.add_argument(
-        "--tau",
-        type=number(minimum=0, unit="s"),
-        default=0.02,
-        help="delay for the ride comparison [s] (default: %(default)g)",
+    add_tau_option(g, "delay for the ride comparison [s] (default: %(default)g)", default=0.02)
+    add_tau_max_option(
+        g, "delay range of the stability analysis [s] (default: %(default)g)", default=0.2
     )
-    g.add_argument(
-        "--tau-max",
-        type=number(minimum=0, exclusive=True, unit="s"),
-        default=0.2,
-        help="delay range of the stability analysis [s] (default: %(default)g)",
-    )
-    g.add_argument(
-        "--duration",
-        type=number(minimum=0, exclusive=True, unit="s"),
-        default=5.0,
-        help="simulated time of the ride comparison [s] (default: %(default)g)",
+    add_duration_option(
+        g, "simulated time of the ride comparison [s] (default: %(default)g)", default=5.0
     )
     g.add_argument("--no-simulate", action="store_true", help="stability only, no ride comparison")
     g.add_argument(
@@ -123,7 +55,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
     g.add_argument("--chart-tau", metavar="tau:START:STOP:COUNT", help="delay axis of the chart")
     g.add_argument("--plot", metavar="FIG.png", help="figure of the chart")
     g.add_argument("--csv", metavar="FILE.csv", help="chart as gain,tau_s,unstable_roots")
-    add_output_options(parser)
+    add_output_options(parser, progress=True)
 
 
 def _fmt_windows(windows) -> str:
@@ -138,7 +70,9 @@ def run(args: argparse.Namespace) -> int:
     names = list(LAWS) if args.law == "all" else [args.law]
     if args.chart_gain or args.chart_tau:
         return _chart(args, car, names)
-    rows = [_law_row(args, car, road, name) for name in names]
+    laws = [law_from_args(args, name) for name in names]  # bad law options: error before the bar
+    with progress_bar("control laws", quiet=args.quiet, unit="law") as bar:
+        rows = [_law_row(args, car, road, law) for law in track(laws, bar)]
     if args.json:
         print_json({"tau_s": args.tau, "road": road.to_dict(), "laws": rows})
         return 0
@@ -148,9 +82,8 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _law_row(args, car, road, name: str) -> dict:
+def _law_row(args, car, road, law: ControlLaw) -> dict:
     """Exact stability and the ride of one law (both dampers for a linear law)."""
-    law = law_from_args(args, name)
     row: dict = {"law": law.to_dict(), "description": law.describe()}
     if law.linear_law:
         st = law_stability(car, law, max(args.tau_max, args.tau))

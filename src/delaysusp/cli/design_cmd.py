@@ -15,15 +15,21 @@ from ..studies.design import (
     design,
 )
 from ..studies.pareto import pareto_front
-from .common import CliError, number, print_json
-from .control_cmd import add_law_options, law_from_args
+from .common import CliError, check_writable, number, print_json, write_figure
 from .options import (
+    add_duration_option,
+    add_law_options,
     add_model_options,
     add_output_options,
     add_road_options,
+    add_tau_option,
+    add_workers_option,
+    law_from_args,
     model_from_args,
     road_from_args,
+    workers_from_args,
 )
+from .progress import progress_bar
 
 __all__ = ["NAME", "HELP", "configure", "run"]
 
@@ -36,18 +42,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
     add_law_options(parser)
     add_road_options(parser)
     g = parser.add_argument_group("design")
-    g.add_argument(
-        "--tau",
-        type=number(minimum=0, unit="s"),
-        default=0.02,
-        help="actuator delay [s] (default: %(default)g)",
-    )
-    g.add_argument(
-        "--duration",
-        type=number(minimum=0, exclusive=True, unit="s"),
-        default=5.0,
-        help="simulated time [s] (default: %(default)g)",
-    )
+    add_tau_option(g, "actuator delay [s] (default: %(default)g)", default=0.02)
+    add_duration_option(g, "simulated time [s] (default: %(default)g)", default=5.0)
     g.add_argument(
         "--max-travel",
         type=number(minimum=0, exclusive=True, unit="m"),
@@ -66,8 +62,20 @@ def configure(parser: argparse.ArgumentParser) -> None:
         default="rms",
         help="limits on RMS or peak values (default: %(default)s)",
     )
-    g.add_argument("--gain-min", type=number(minimum=0, unit="N*s/m"), default=None)
-    g.add_argument("--gain-max", type=number(minimum=0, exclusive=True, unit="N*s/m"), default=None)
+    g.add_argument(
+        "--gain-min",
+        type=number(minimum=0, unit="N*s/m"),
+        default=None,
+        help="lower end of the gain search [N*s/m] (default: c_min for constant and "
+        "on-off skyhook, 0 otherwise)",
+    )
+    g.add_argument(
+        "--gain-max",
+        type=number(minimum=0, exclusive=True, unit="N*s/m"),
+        default=None,
+        help="upper end of the gain search [N*s/m] (default: c_max for constant, "
+        "2 c_max otherwise; c_max = inf counts as 5000)",
+    )
     g.add_argument(
         "--grid",
         type=number(minimum=3, integer=True),
@@ -80,8 +88,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
         help="Pareto front (comfort vs road holding) with the stability boundary, "
         "and comfort vs delay of the paper setting",
     )
-    g.add_argument("--workers", type=number(minimum=1, integer=True), default=None)
-    add_output_options(parser)
+    add_workers_option(g, "threads for the simulations (default: all cores)")
+    add_output_options(parser, progress=True)
 
 
 def _line(label, e) -> str:
@@ -94,6 +102,7 @@ def _line(label, e) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
+    check_writable(args.plot, figure=True)  # before a minute of simulations, not after
     car = model_from_args(args)
     road = road_from_args(args)
     law = law_from_args(args)
@@ -104,17 +113,19 @@ def run(args: argparse.Namespace) -> int:
             default_lo if args.gain_min is None else args.gain_min,
             default_hi if args.gain_max is None else args.gain_max,
         )
-        res = design(
-            car,
-            law,
-            args.tau,
-            road,
-            args.duration,
-            constraints=cons,
-            gain_range=gr,
-            grid=int(args.grid),
-            workers=args.workers and int(args.workers),
-        )
+        with progress_bar("design", quiet=args.quiet, unit="sim") as bar:
+            res = design(
+                car,
+                law,
+                args.tau,
+                road,
+                args.duration,
+                constraints=cons,
+                gain_range=gr,
+                grid=int(args.grid),
+                workers=workers_from_args(args),
+                progress=bar,
+            )
         study = None
         front = None
         if args.plot or args.json:
@@ -125,7 +136,7 @@ def run(args: argparse.Namespace) -> int:
                 road,
                 args.duration,
                 np.linspace(*gr, 21),
-                workers=args.workers and int(args.workers),
+                workers=workers_from_args(args),
             )
             taus = np.linspace(0.0, max(2.5 * args.tau, 0.05), 26)
             study = comfort_vs_delay(car, paper_damper(car), taus, road, args.duration)
@@ -137,9 +148,9 @@ def run(args: argparse.Namespace) -> int:
     except ValueError as exc:
         raise CliError(str(exc)) from None
     if args.plot:
-        from ..plotting.design import save_design_figure
+        from ..plotting.design import plot_design
 
-        save_design_figure(args.plot, front, res, study)
+        write_figure(plot_design(front, res, study)[0], args.plot, dpi=120)
     if args.json:
         out = res.to_dict()
         out["pareto"] = front.to_dict()

@@ -18,6 +18,7 @@ simulation                :func:`add_simulation_options` (``--tau``,
                           ``--duration``, ``--dt``, ``--state-bound``)
 ``--workers``             :func:`add_workers_option`, :func:`workers_from_args`
 ``--freq``                :func:`add_frequency_option`, :func:`parse_frequencies`
+control law               :func:`add_law_options`, :func:`law_from_args`
 road                      :func:`add_road_options`, :func:`road_from_args`,
                           :func:`add_speed_option`, :func:`add_iso_class_option`
 ========================  =====================================================
@@ -34,6 +35,7 @@ from .common import CliError, number
 from .config import MODEL_KEYS
 
 if TYPE_CHECKING:
+    from ..model.control_laws import ControlLaw
     from ..model.roads import Road
 
 # The road and simulation modules are imported by the builders that need them, so that
@@ -382,3 +384,78 @@ def road_from_args(args: argparse.Namespace) -> Road:
     except ValueError as exc:
         raise CliError(str(exc)) from None
     raise CliError(f"unknown road {kind!r}")  # pragma: no cover - argparse choices
+
+
+# -- control law -------------------------------------------------------------------
+
+
+def _laws():
+    from ..model.control_laws import LAWS
+
+    return LAWS
+
+
+def add_law_options(parser: argparse.ArgumentParser, *, allow_all: bool = False) -> None:
+    """``--law``, ``--gain``, ``--alpha``, ``--c-min``, ``--c-max``, ``--damper``."""
+    g = parser.add_argument_group("control law")
+    choices = (*_laws(), "all") if allow_all else tuple(_laws())
+    g.add_argument(
+        "--law",
+        choices=choices,
+        default="all" if allow_all else "constant",
+        help="law through the delayed damper (default: %(default)s)",
+    )
+    g.add_argument(
+        "--gain",
+        type=number(minimum=0, unit="N*s/m"),
+        default=None,
+        help="the law's gain: c_r, c_sky, c_gnd, hybrid G, or c_max of on-off "
+        "[N*s/m] (default: --cr for constant, 2000 otherwise)",
+    )
+    g.add_argument(
+        "--alpha",
+        type=number(minimum=0),
+        default=None,
+        help="hybrid skyhook share, 0..1 (default 0.5)",
+    )
+    g.add_argument(
+        "--c-min",
+        type=number(minimum=0, unit="N*s/m"),
+        default=0.0,
+        help="damper minimum damping [N*s/m] (default: %(default)g)",
+    )
+    g.add_argument(
+        "--c-max",
+        type=number(minimum=0, unit="N*s/m"),
+        default=3000.0,
+        help="damper maximum damping [N*s/m] (default: %(default)g)",
+    )
+    g.add_argument(
+        "--damper",
+        choices=("ideal", "semiactive"),
+        default=None,
+        help="ideal delayed force (linear, the paper's model) or semi-active passive "
+        "band (default: ideal for constant, semiactive for the other laws)",
+    )
+
+
+def law_from_args(args: argparse.Namespace, name: str | None = None) -> ControlLaw:
+    """The law from parsed options (``name`` overrides ``--law``; ``--cr`` is the constant law's gain)."""
+    from ..model.control_laws import make_law
+
+    name = name or args.law
+    gain = args.gain
+    if gain is None and name == "constant":
+        gain = args.adjustable_damping
+    damper = args.damper or ("ideal" if name == "constant" else "semiactive")
+    try:
+        return make_law(
+            name,
+            gain,
+            alpha=args.alpha if name == "hybrid" else None,
+            c_min=args.c_min,
+            c_max=args.c_max,
+            semiactive=damper == "semiactive",
+        )
+    except ValueError as exc:
+        raise CliError(str(exc)) from None

@@ -19,12 +19,13 @@ from ..model.axes import parse_axis
 from ..studies.sweep import SweepSpec, run_sweep
 from ..studies.sweep_io import SweepLockedError
 from .common import CliError, number, print_json
-from .control_cmd import add_law_options, law_from_args
 from .options import (
+    add_law_options,
     add_model_options,
     add_output_options,
     add_road_options,
     add_simulation_options,
+    law_from_args,
     model_from_args,
     road_from_args,
 )

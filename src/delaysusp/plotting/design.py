@@ -13,7 +13,7 @@ from ..studies.delay_benefit import DelayStudy  # noqa: E402
 from ..studies.design import DesignResult  # noqa: E402
 from ..studies.pareto import ParetoFront  # noqa: E402
 
-__all__ = ["plot_pareto", "plot_law_chart", "save_design_figure"]
+__all__ = ["plot_pareto", "plot_law_chart", "plot_design"]
 
 
 def plot_pareto(front: ParetoFront, ax=None, *, design: DesignResult | None = None):
@@ -137,15 +137,14 @@ def plot_law_chart(chart: LawStabilityChart, ax=None):
     return fig, ax
 
 
-def save_design_figure(
-    path, front: ParetoFront, design: DesignResult | None = None, study: DelayStudy | None = None
-) -> None:
-    """Pareto front (and the delay study beside it) to PNG/SVG at ``path``."""
+def plot_design(
+    front: ParetoFront, design: DesignResult | None = None, study: DelayStudy | None = None
+):
+    """Pareto front (and the delay study beside it): ``(fig, axes)``."""
     ncols = 2 if study is not None else 1
     fig, axes = plt.subplots(1, ncols, figsize=(7 * ncols, 5), squeeze=False)
     plot_pareto(front, axes[0, 0], design=design)
     if study is not None:
         plot_delay_study(study, axes[0, 1])
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    return fig, axes

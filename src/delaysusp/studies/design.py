@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import math
 import os
+import threading
 from collections.abc import Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
@@ -35,6 +36,7 @@ from typing import Literal
 
 import numpy as np
 
+from .._util.progress import ProgressCallback
 from ..analysis.law_stability import law_stability
 from ..model.control_laws import (
     ConstantDamping,
@@ -261,8 +263,27 @@ class DesignResult:
         }
 
 
+#: Golden-section refinements of the best grid gain.
+_REFINEMENTS = 14
+
+
+class _Ticker:
+    """Counts finished evaluations for a ``progress(done, total)`` callback (thread-safe)."""
+
+    def __init__(self, progress: ProgressCallback | None, total: int) -> None:
+        self.progress, self.total, self.done = progress, total, 0
+        self.lock = threading.Lock()
+
+    def __call__(self, evaluation: Evaluation) -> Evaluation:
+        if self.progress is not None:
+            with self.lock:
+                self.done += 1
+                self.progress(min(self.done, self.total), self.total)
+        return evaluation
+
+
 def _optimise(
-    car, law, tau, road, duration, lo, hi, limits, statistic, grid, workers, alphas
+    car, law, tau, road, duration, lo, hi, limits, statistic, grid, workers, alphas, tick
 ) -> tuple[Evaluation | None, list[Evaluation]]:
     """Grid over the gain (and alpha), then golden-section refinement of the gain."""
     max_travel, max_ratio = limits
@@ -272,7 +293,9 @@ def _optimise(
     else:
         cands = [law.with_gain(g) for g in gains]
     evals = map_threads(
-        lambda lw: evaluate(car, lw, tau, road, duration, statistic=statistic), cands, workers
+        lambda lw: tick(evaluate(car, lw, tau, road, duration, statistic=statistic)),
+        cands,
+        workers,
     )
     feasible = [e for e in evals if e.feasible(max_travel, max_ratio)]
     if not feasible:
@@ -284,13 +307,13 @@ def _optimise(
     invphi = (math.sqrt(5.0) - 1.0) / 2.0
 
     def f(g):
-        e = evaluate(car, best.law.with_gain(g), tau, road, duration, statistic=statistic)
+        e = tick(evaluate(car, best.law.with_gain(g), tau, road, duration, statistic=statistic))
         evals.append(e)
         return (e.comfort if e.feasible(max_travel, max_ratio) else math.inf), e
 
     c, d = b - invphi * (b - a), a + invphi * (b - a)
     (fc, ec), (fd, ed) = f(c), f(d)
-    for _ in range(14):
+    for _ in range(_REFINEMENTS):
         if fc < fd:
             b, d, fd, ed = d, c, fc, ec
             c = b - invphi * (b - a)
@@ -329,6 +352,7 @@ def design(
     alphas: Sequence[float] | None = None,
     grid: int = 31,
     workers: int | None = None,
+    progress: ProgressCallback | None = None,
 ) -> DesignResult:
     """The gain (and ``alpha``) of ``law`` with the best comfort at delay ``tau``, within limits.
 
@@ -353,6 +377,8 @@ def design(
         Gain grid points before refinement.
     workers : int, optional
         Threads (default all cores).
+    progress : callable, optional
+        ``progress(done, total)`` after each simulated setting.
 
     Returns
     -------
@@ -391,11 +417,13 @@ def design(
     else:
         alphas = None
     limits = (max_travel, max_ratio)
+    law_grid = grid * (len(alphas) if alphas is not None else 1)
+    tick = _Ticker(progress, 1 + law_grid + grid + 2 * (2 + _REFINEMENTS))
     best, evals = _optimise(
-        car, law, tau, road, duration, lo, hi, limits, stat, grid, workers, alphas
+        car, law, tau, road, duration, lo, hi, limits, stat, grid, workers, alphas, tick
     )
     best_const, const_evals = _optimise(
-        car, paper_law, tau, road, duration, 0.0, 3000.0, limits, stat, grid, workers, None
+        car, paper_law, tau, road, duration, 0.0, 3000.0, limits, stat, grid, workers, None, tick
     )
     if paper.feasible(max_travel, max_ratio) and (
         best_const is None or paper.comfort < best_const.comfort
