@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from delaysusp.cli import main
-from delaysusp.report.html import MARKER, NotAReportError, write_report
+from delaysusp.report.writer import MARKER, NotAReportError, write_report
 from delaysusp.studies.paper import (
     PAPER_TABLE3,
     PAPER_TABLE4,
@@ -88,7 +88,7 @@ def test_every_csv_has_header_and_rows(reproduced):  # noqa: F811
 
 
 def test_csv_cells_of_numpy_scalars():
-    from delaysusp.studies.paper import Column, Table
+    from delaysusp.report.tables import Column, Table
 
     t = Table(
         "x",
@@ -185,11 +185,11 @@ def test_reasons_and_claims(tmp_path, study):  # noqa: F811
     crit = next(r for r in rows if r.quantity.startswith("critical delay"))
     assert crit.paper == "0.025" and crit.ours == pytest.approx(0.02567025, abs=1e-7)
     assert "rounding" in crit.reason
-    assert study.critical_checks["spectral_unstable_roots_before"] == 0
-    assert study.critical_checks["spectral_unstable_roots_after"] == 2
-    for checks in study.segment_checks.values():
-        assert all(c.agree for c in checks)
-    for c in study.crossing_checks[1300.0]:
+    assert study.critical_check.before == 0
+    assert study.critical_check.after == 2
+    for damping in study.dampings:
+        assert all(c.agree for c in damping.segment_checks)
+    for c in study.cr_unstable.crossing_checks:
         assert abs(c.root.real) < 1e-6 and c.root.imag == pytest.approx(c.omega, rel=1e-8)
     # Table cells within 2 % (bump fitted), growth ratios within 6 %
     for r in rows:
@@ -198,7 +198,8 @@ def test_reasons_and_claims(tmp_path, study):  # noqa: F811
         if "growth" in r.quantity:
             assert abs(r.rel_diff) < 0.06, r.quantity
     assert all(c.holds for c in paper_claims(study))
-    assert math.isclose(sum(study.band_powers[("tire_load", 0.026)].share), 1.0, rel_tol=1e-9)
+    share = study.spectrum("tire_load", 0.026).band_power.share
+    assert math.isclose(sum(share), 1.0, rel_tol=1e-9)
 
     # --- replacement and interruption, with this study (no second computation) ---
     out = tmp_path / "rep"
@@ -212,21 +213,21 @@ def test_reasons_and_claims(tmp_path, study):  # noqa: F811
 
     calls = []
 
-    def interrupt(label):
-        calls.append(label)
-        if len(calls) == 3:
+    def interrupt(done, total):
+        calls.append(done)
+        if done == 3:  # after the third figure
             raise KeyboardInterrupt
 
     (out / "stale.txt").write_text("kept: the old report must survive")
     with pytest.raises(KeyboardInterrupt):
-        write_report(study, out, on_step=interrupt)
+        write_report(study, out, progress=interrupt)
     assert (out / "stale.txt").is_file() and (out / "report.html").read_bytes() == before
     assert [p.name for p in tmp_path.iterdir()] == ["rep"]
 
     fresh = tmp_path / "new"
     calls.clear()
     with pytest.raises(KeyboardInterrupt):
-        write_report(study, fresh, on_step=interrupt)
+        write_report(study, fresh, progress=interrupt)
     assert not fresh.exists()  # nothing that looks like a report
     assert sorted(p.name for p in tmp_path.iterdir()) == ["rep"]
 
@@ -250,7 +251,7 @@ def test_refuses_to_replace_a_directory_that_is_not_a_report(tmp_path, capsys):
 
 def _summary(study):  # noqa: F811
     from delaysusp.report.figures import REPORT_FIGURES
-    from delaysusp.report.html import report_blocks
+    from delaysusp.report.prose import report_blocks
 
     return report_blocks(study, REPORT_FIGURES)
 
@@ -259,16 +260,17 @@ def test_lift_off_sentence_counts_unloading_from_the_series(study, reproduced): 
     car = study.car
     static = (car.sprung_mass + car.unsprung_mass) * 9.80665
     lifted = []
-    for (cr, tau), r in study.simulations.items():
+    for c in study.bump_cases:
+        r = c.simulation
         load = car.tire_stiffness * (r.signals["z1"] - r.signals["road_displacement"])
         np.testing.assert_allclose(r.signals["tire_load"], load, rtol=1e-9, atol=1e-9)
         if load.max() > static:
-            lifted.append((cr, tau))
+            lifted.append((c.cr, c.tau))
     # the defect: c_r = 1300, tau = 0.024 s compresses the tire beyond the static load
     # (peak |.| ratio > 1) but never unloads it that far
-    r = study.simulations[(1300.0, 0.024)]
+    r = study.cr_unstable.case(0.024).simulation
     assert r.tire_load_peak_ratio > 1 and (1300.0, 0.024) not in lifted
-    n = len(study.simulations)
+    n = len(study.bump_cases)
     (item,) = [i for b in _summary(study) if b.kind == "ul" for i in b.items if "lift" in i]
     assert f"in {len(lifted)} of the {n} cases" in item
     page = (reproduced[0] / "report.html").read_text(encoding="utf-8")
@@ -283,8 +285,8 @@ def test_crossing_sentence_names_the_right_frequencies(study):  # noqa: F811
     from delaysusp.analysis.roots import count_unstable_roots
     from delaysusp.model.quarter_car import quarter_car_dde
 
-    a = study.stability[1300.0]
-    dde = quarter_car_dde(study.case_car(1300.0))
+    a = study.cr_unstable.stability
+    dde = quarter_car_dde(study.cr_unstable.car)
     # direction from an independent root count just before and after each first delay
     spectral = {}
     for c in a.crossings:
@@ -330,7 +332,7 @@ def test_stated_bounds_bound_the_data(reproduced):  # noqa: F811
 def test_later_windows_are_described_by_their_widths(study):  # noqa: F811
     (item,) = [i for b in _summary(study) if b.kind == "ul" for i in b.items if "stable again" in i]
     assert "narrow windows" not in item and "a few ms" not in item
-    for lo, hi in study.stability[1300.0].stable_delay_intervals[1:]:
+    for lo, hi in study.cr_unstable.stability.stable_delay_intervals[1:]:
         assert f"{1000 * (hi - lo):.1f} ms wide" in item
 
 

@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import argparse
-import sys
 import time
 from pathlib import Path
 
+from .._util.progress import ProgressCallback
 from .common import CliError
+from .progress import progress_bar
 
 NAME = "reproduce"
 HELP = "recompute the paper's whole study into an offline report (report.html, PNG, CSV, JSON)"
@@ -23,21 +24,17 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--quiet", action="store_true", help="no progress bar on stderr")
 
 
-def run(args: argparse.Namespace) -> int:
-    from tqdm import tqdm
+def _part(bar: ProgressCallback | None, start: int, total: int) -> ProgressCallback | None:
+    """A callback for one part of the run: its steps ``done`` count from ``start`` of ``total``."""
+    if bar is None:
+        return None
+    return lambda done, _part_total: bar(start + done, total)
 
-    from ..report.figures import REPORT_FIGURES
-    from ..report.html import (
-        WRITE_STEPS_AFTER_FIGURES,
-        NotAReportError,
-        check_writable_parent,
-        comparison_counts_text,
-        is_replaceable,
-    )
-    from ..studies.paper import STUDY_STEPS, compare_with_paper, run_study
 
-    out = Path(args.out)
-    # fail before computing the whole study
+def _check_destination(out: Path) -> None:
+    """Fail before computing the whole study."""
+    from ..report.writer import check_writable_parent, is_replaceable
+
     if not is_replaceable(out):
         raise CliError(
             f"{out} exists and is not a delaysusp report; choose a new or empty directory"
@@ -47,42 +44,46 @@ def run(args: argparse.Namespace) -> int:
     except OSError as exc:
         reason = exc.strerror or str(exc)
         raise CliError(f"cannot write the report to {out}: {reason}") from None
+
+
+def run(args: argparse.Namespace) -> int:
+    out = Path(args.out)
+    _check_destination(out)
+
+    import matplotlib
+
+    matplotlib.use("Agg")  # files only: no window, whatever the user's default backend
+
+    from ..report.prose import comparison_counts_text
+    from ..report.writer import WRITE_STEPS, NotAReportError, write_report
+    from ..studies import paper
+
     t0 = time.perf_counter()
-    total = STUDY_STEPS + len(REPORT_FIGURES) + WRITE_STEPS_AFTER_FIGURES
-    bar = tqdm(
-        total=total,
-        desc="reproduce",
-        unit="step",
-        file=sys.stderr,
-        disable=args.quiet,
-        dynamic_ncols=True,
-        leave=False,
-    )
-
-    def tick(label: str) -> None:
-        bar.set_postfix_str(label, refresh=False)
-        bar.update()
-
-    from ..report.html import write_report
-
-    try:
-        study = run_study(on_step=tick)
-        written = write_report(study, out, on_step=tick)
-    except NotAReportError as exc:
-        raise CliError(str(exc)) from None
-    except OSError as exc:
-        raise CliError(f"cannot write the report to {out}: {exc}") from None
-    finally:
-        bar.close()
+    total = paper.STUDY_STEPS + WRITE_STEPS
+    with progress_bar("reproduce", quiet=args.quiet, unit="step") as bar:
+        try:
+            study = paper.run_study(progress=_part(bar, 0, total))
+            written = write_report(study, out, progress=_part(bar, paper.STUDY_STEPS, total))
+        except NotAReportError as exc:
+            raise CliError(str(exc)) from None
+        except OSError as exc:
+            raise CliError(f"cannot write the report to {out}: {exc}") from None
     seconds = time.perf_counter() - t0
-    rows = compare_with_paper(study)
-    a = study.stability[1300.0]
-    windows = ", ".join(f"{lo:.6f} .. {hi:.6f}" for lo, hi in a.stable_delay_intervals)
+    stable, unstable = study.cr_stable, study.cr_unstable
+    windows = ", ".join(
+        f"{lo:.6f} .. {hi:.6f}" for lo, hi in unstable.stability.stable_delay_intervals
+    )
+    counts = comparison_counts_text(paper.compare_with_paper(study))
     print(f"delaysusp reproduce: report written in {seconds:.1f} s")
-    print(f"  c_r = 800 N*s/m: stable for every delay: {study.stability[800.0].delay_independent}")
-    print(f"  c_r = 1300 N*s/m: critical delay {study.critical_delay:.6f} s (paper: 0.025 s)")
-    print(f"  c_r = 1300 N*s/m: stable delay windows [s]: {windows}")
-    print(f"  paper vs computed: {comparison_counts_text(rows)} (reasons in the report)")
-    print(f"  {len(written['files'])} files in {written['dir']}")
-    print(f"  open {written['html']}")
+    print(
+        f"  c_r = {stable.cr:g} N*s/m: stable for every delay: {stable.stability.delay_independent}"
+    )
+    print(
+        f"  c_r = {unstable.cr:g} N*s/m: critical delay {study.critical_delay:.6f} s "
+        "(paper: 0.025 s)"
+    )
+    print(f"  c_r = {unstable.cr:g} N*s/m: stable delay windows [s]: {windows}")
+    print(f"  paper vs computed: {counts} (reasons in the report)")
+    print(f"  {len(written.files)} files in {written.dir}")
+    print(f"  open {written.html}")
     return 0

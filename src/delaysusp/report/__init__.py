@@ -1,1 +1,9 @@
-"""The report of the paper's study: tables, prose, HTML/markdown, figures, atomic writing."""
+"""The report of the paper's study (:mod:`delaysusp.studies.paper`), written as files.
+
+* :mod:`.tables`: every table, shown rounded and written as CSV;
+* :mod:`.prose`: the explanatory text, section by section, as :mod:`.blocks`;
+* :mod:`.html` and :mod:`.markdown`: the two renderings of the same blocks;
+* :mod:`.figures`: the PNG figures (matplotlib);
+* :mod:`.writer`: the report directory, built aside and renamed into place,
+  with results.json and the CSV files.
+"""
