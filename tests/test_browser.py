@@ -3,18 +3,17 @@
 Uses Debian's ``chromium`` and ``chromium-driver`` through selenium (no browser
 download). Checks that every image loaded, every table has rows, nothing is
 wider than a 1280 px window, and saves a screenshot beside the report.
-Skipped, loudly, only when no browser or driver can be found.
+Skipped at collection, loudly, only when no browser, driver or selenium can be found.
 """
 
 from __future__ import annotations
 
+import importlib.util
 import shutil
 import warnings
 from pathlib import Path
 
 import pytest
-
-from ._report_fixture import reproduced  # noqa: F401  (session fixture)
 
 CHROMIUM = next(
     (p for p in (shutil.which("chromium"), shutil.which("chromium-browser")) if p), None
@@ -24,21 +23,28 @@ DRIVER = shutil.which("chromedriver") or (
 )
 
 
-def _skip(reason: str):
-    msg = f"BROWSER TEST SKIPPED: {reason} (apt-get install -y chromium chromium-driver)"
-    warnings.warn(msg, stacklevel=2)
-    pytest.skip(msg)
+def _missing() -> str | None:
+    """Why the browser test cannot run here, or ``None``."""
+    if importlib.util.find_spec("selenium") is None:
+        return "selenium is not installed (pip install '.[test]')"
+    if CHROMIUM is None or DRIVER is None:
+        return f"no Chromium ({CHROMIUM}) or chromedriver ({DRIVER}) on this machine"
+    return None
+
+
+# Decided at collection: a skipped browser test never pays for a reproduce.
+MISSING = _missing()
+SKIP_REASON = f"BROWSER TEST SKIPPED: {MISSING} (apt-get install -y chromium chromium-driver)"
+if MISSING is not None:
+    warnings.warn(SKIP_REASON, stacklevel=1)
+pytestmark = pytest.mark.skipif(MISSING is not None, reason=SKIP_REASON)
 
 
 @pytest.fixture(scope="module")
 def browser():
-    try:
-        from selenium import webdriver
-        from selenium.webdriver.chrome.service import Service
-    except ImportError:
-        _skip("selenium is not installed (pip install '.[test]')")
-    if CHROMIUM is None or DRIVER is None:
-        _skip(f"no Chromium ({CHROMIUM}) or chromedriver ({DRIVER}) on this machine")
+    from selenium import webdriver
+    from selenium.webdriver.chrome.service import Service
+
     opts = webdriver.ChromeOptions()
     opts.binary_location = CHROMIUM
     for arg in (
@@ -58,8 +64,8 @@ def browser():
         driver.quit()
 
 
-def test_report_renders_in_chromium(browser, reproduced):  # noqa: F811
-    out, _, _ = reproduced
+def test_report_renders_in_chromium(browser, reproduced):
+    out = reproduced.out
     browser.get((out / "report.html").as_uri())
     browser.execute_script("window.scrollTo(0, document.body.scrollHeight)")  # load every image
     images = browser.execute_script(

@@ -22,10 +22,11 @@ from delaysusp.studies.paper import (
     paper_claims,
 )
 
-from ._report_fixture import reproduced, study  # noqa: F401  (session fixtures)
+#: Verbatim excerpt of the paper's text holding Tables 3 and 4 (source named in its header).
+PAPER_EXCERPT = Path(__file__).parent / "data" / "paper" / "tables-3-4.txt"
 
 # The paper's printed strings, copied from its Tables 3 and 4 (Wang, Luo & Zhang 2023,
-# /work/shared/paper/*.txt) with the digit-group spaces removed ("0.755 4" -> "0.7554").
+# PAPER_EXCERPT) with the digit-group spaces removed ("0.755 4" -> "0.7554").
 # Pinned here, not taken from delaysusp.studies.paper, so a wrong constant cannot check itself.
 PRINTED_TABLE3 = {
     0.0: ("0.7554", "0.0036", "381.3165"),
@@ -56,8 +57,8 @@ FIGURES = (
 )
 
 
-def test_files_exist_and_json_is_valid(reproduced):  # noqa: F811
-    out, _, _ = reproduced
+def test_files_exist_and_json_is_valid(reproduced):
+    out = reproduced.out
     for name in ("report.html", "report.md", "results.json", MARKER, *FIGURES):
         assert (out / name).is_file(), name
     for png in FIGURES:
@@ -71,8 +72,8 @@ def test_files_exist_and_json_is_valid(reproduced):  # noqa: F811
     assert len(s["cr=1300"]["stable_delay_intervals"]) == 4
 
 
-def test_every_csv_has_header_and_rows(reproduced):  # noqa: F811
-    out, _, _ = reproduced
+def test_every_csv_has_header_and_rows(reproduced):
+    out = reproduced.out
     csvs = sorted(out.glob("*.csv"))
     assert {p.stem for p in csvs} >= {"table3", "table4", "crossings", "paper_vs_computed"}
     for p in csvs:
@@ -99,8 +100,8 @@ def test_csv_cells_of_numpy_scalars():
     assert t.to_csv().splitlines()[1] == "0.1,3,2,True,False,s,"
 
 
-def test_stdout_summary_names_the_report(reproduced):  # noqa: F811
-    out, stdout, _ = reproduced
+def test_stdout_summary_names_the_report(reproduced):
+    out, stdout = reproduced.out, reproduced.stdout
     assert str(out / "report.html") in stdout
     assert "critical delay 0.025670 s" in stdout
     assert "0.051707 .. 0.091545" in stdout
@@ -112,19 +113,34 @@ def test_paper_constants_are_the_printed_strings():
     assert PAPER_TABLE4_GROWTH == PRINTED_GROWTH
 
 
+def _excerpt_tables() -> list[list[list[str]]]:
+    """Tables 3 and 4 of the excerpt: per table, the number cells of each row, in print order."""
+    lines = PAPER_EXCERPT.read_text(encoding="utf-8").splitlines()
+    text = [line for line in lines if not line.startswith("#")]
+    tables: list[list[list[str]]] = []
+    for line in text:
+        if line.startswith("表"):
+            tables.append([])
+        cells = [re.sub(r"(?<=\d) (?=\d)", "", c).strip() for c in line.split("\t")[1:]]
+        numbers = [c for c in cells if re.fullmatch(r"[\d.]+", c)]
+        if tables and numbers:
+            tables[-1].append(numbers)
+    return tables
+
+
 def test_pinned_strings_are_in_the_paper_text():
-    paper = sorted(Path("/work/shared/paper").glob("*.txt"))
-    if not paper:
-        pytest.skip("paper text not available")
-    text = re.sub(r"(?<=\d) (?=\d)", "", paper[0].read_text(encoding="utf-8"))
-    for table in (PRINTED_TABLE3, PRINTED_TABLE4, PRINTED_GROWTH):
-        for cells in table.values():
-            for c in cells:
-                assert re.search(rf"(?<![\d.]){re.escape(c)}(?![\d])", text), c
+    table3, table4 = _excerpt_tables()
+    # rows: one per output (Table 4: each followed by its growth row), columns: delays
+    assert table3 == [[PRINTED_TABLE3[t][k] for t in PRINTED_TABLE3] for k in range(3)]
+    expected4 = []
+    for k in range(3):
+        expected4.append([PRINTED_TABLE4[t][k] for t in PRINTED_TABLE4])
+        expected4.append([PRINTED_GROWTH[t][k] for t in PRINTED_GROWTH])
+    assert table4 == expected4
 
 
-def test_every_printed_number_is_in_the_comparison(reproduced):  # noqa: F811
-    out, _, _ = reproduced
+def test_every_printed_number_is_in_the_comparison(reproduced):
+    out = reproduced.out
     rows = json.loads((out / "results.json").read_text(encoding="utf-8"))["paper_vs_computed"]
     printed = [r["paper"] for r in rows]
     # each pinned string once, in the row of its own cell
@@ -163,8 +179,8 @@ def test_every_printed_number_is_in_the_comparison(reproduced):  # noqa: F811
     assert all(r["ours"] == pytest.approx(-1000 / 1300) for r in cos)
 
 
-def test_numbers_appear_in_html_and_markdown(reproduced):  # noqa: F811
-    out, _, _ = reproduced
+def test_numbers_appear_in_html_and_markdown(reproduced):
+    out = reproduced.out
     page = (out / "report.html").read_text(encoding="utf-8")
     md = (out / "report.md").read_text(encoding="utf-8")
     for text in (page, md):
@@ -180,7 +196,7 @@ def test_numbers_appear_in_html_and_markdown(reproduced):  # noqa: F811
         assert (out / src).is_file()
 
 
-def test_reasons_and_claims(tmp_path, study):  # noqa: F811
+def test_reasons_and_claims(tmp_path, study):
     rows = compare_with_paper(study)
     crit = next(r for r in rows if r.quantity.startswith("critical delay"))
     assert crit.paper == "0.025" and crit.ours == pytest.approx(0.02567025, abs=1e-7)
@@ -249,14 +265,14 @@ def test_refuses_to_replace_a_directory_that_is_not_a_report(tmp_path, capsys):
 # ---------------------------------------------------------------------------
 
 
-def _summary(study):  # noqa: F811
+def _summary(study):
     from delaysusp.report.figures import REPORT_FIGURES
     from delaysusp.report.prose import report_blocks
 
     return report_blocks(study, REPORT_FIGURES)
 
 
-def test_lift_off_sentence_counts_unloading_from_the_series(study, reproduced):  # noqa: F811
+def test_lift_off_sentence_counts_unloading_from_the_series(study, reproduced):
     car = study.car
     static = (car.sprung_mass + car.unsprung_mass) * 9.80665
     lifted = []
@@ -273,15 +289,15 @@ def test_lift_off_sentence_counts_unloading_from_the_series(study, reproduced): 
     n = len(study.bump_cases)
     (item,) = [i for b in _summary(study) if b.kind == "ul" for i in b.items if "lift" in i]
     assert f"in {len(lifted)} of the {n} cases" in item
-    page = (reproduced[0] / "report.html").read_text(encoding="utf-8")
+    page = (reproduced.out / "report.html").read_text(encoding="utf-8")
     assert f"in {len(lifted)} of the {n} cases" in page
-    rows = list(csv.DictReader((reproduced[0] / "cases.csv").open(encoding="utf-8")))
+    rows = list(csv.DictReader((reproduced.out / "cases.csv").open(encoding="utf-8")))
     assert sum(r["tire_lifts_off"] == "yes" for r in rows) == len(lifted)
     for row in rows:
         assert float(row["tire_liftoff_ratio"]) <= float(row["peak_abs_tire_load_ratio"]) + 1e-12
 
 
-def test_crossing_sentence_names_the_right_frequencies(study):  # noqa: F811
+def test_crossing_sentence_names_the_right_frequencies(study):
     from delaysusp.analysis.roots import count_unstable_roots
     from delaysusp.model.quarter_car import quarter_car_dde
 
@@ -306,8 +322,8 @@ def test_crossing_sentence_names_the_right_frequencies(study):  # noqa: F811
     assert "(2nd and 4th fastest, direction −1)" in text
 
 
-def test_stated_bounds_bound_the_data(reproduced):  # noqa: F811
-    out, _, _ = reproduced
+def test_stated_bounds_bound_the_data(reproduced):
+    out = reproduced.out
     page = (out / "report.html").read_text(encoding="utf-8")
 
     def rel(name):
@@ -329,15 +345,15 @@ def test_stated_bounds_bound_the_data(reproduced):  # noqa: F811
     assert min(shares) - 0.01 < low <= min(shares)
 
 
-def test_later_windows_are_described_by_their_widths(study):  # noqa: F811
+def test_later_windows_are_described_by_their_widths(study):
     (item,) = [i for b in _summary(study) if b.kind == "ul" for i in b.items if "stable again" in i]
     assert "narrow windows" not in item and "a few ms" not in item
     for lo, hi in study.cr_unstable.stability.stable_delay_intervals[1:]:
         assert f"{1000 * (hi - lo):.1f} ms wide" in item
 
 
-def test_comparison_counts_add_up(reproduced):  # noqa: F811
-    out, stdout, _ = reproduced
+def test_comparison_counts_add_up(reproduced):
+    out, stdout = reproduced.out, reproduced.stdout
     rows = list(csv.DictReader((out / "paper_vs_computed.csv").open(encoding="utf-8")))
     printed = [r for r in rows if r["status"] != "not printed"]
     pattern = (
@@ -357,13 +373,13 @@ def test_comparison_counts_add_up(reproduced):  # noqa: F811
         )
 
 
-def test_random_road_aw_resolves_the_peak_near_the_critical_delay(reproduced):  # noqa: F811
+def test_random_road_aw_resolves_the_peak_near_the_critical_delay(reproduced):
     from delaysusp.analysis.response import quarter_car_frequency_response
     from delaysusp.model.quarter_car import PAPER_TABLE2
     from delaysusp.model.roads import KMH, ISO8608Road
     from delaysusp.signals.comfort import weighted_rms_from_psd
 
-    out, _, _ = reproduced
+    out = reproduced.out
     rows = list(csv.DictReader((out / "comfort.csv").open(encoding="utf-8")))
     (row,) = [r for r in rows if float(r["cr_N_s_m"]) == 1300 and float(r["tau_s"]) == 0.025]
     ours = float(row["random_road_aw_m_s2"])
@@ -377,8 +393,8 @@ def test_random_road_aw_resolves_the_peak_near_the_critical_delay(reproduced):  
     assert ours == pytest.approx(3.1075, abs=5e-4)  # the 800-point grid gave 3.1163
 
 
-def test_report_is_world_readable(reproduced):  # noqa: F811
-    out, _, _ = reproduced
+def test_report_is_world_readable(reproduced):
+    out = reproduced.out
     assert out.stat().st_mode & 0o777 == 0o755
     for p in out.iterdir():
         assert p.stat().st_mode & 0o777 == 0o644, p.name
