@@ -23,6 +23,8 @@ from ..studies.paper import (
     compare_with_paper,
     paper_claims,
 )
+from ..studies.paper.comparison import rms_cell_rows
+from ..studies.paper.data import TABLE3, TABLE4
 from .blocks import Block, figure, h2, p, table, ul
 from .environment import environment
 from .tables import ReportTables, report_tables
@@ -212,13 +214,14 @@ class _Inputs:
 
 
 def _summary(x: _Inputs) -> list[Block]:
-    study, rows = x.study, x.rows
+    study = x.study
     a13 = study.cr_unstable.stability
     first = a13.crossings[0]
     di = " ∪ ".join(map(str, a13.delay_independent_gain or []))
-    cells = [r for r in rows if r.quantity.startswith("Table") and "growth" not in r.quantity]
+    table3 = rms_cell_rows(TABLE3, study.cr_stable)
+    cells = table3 + rms_cell_rows(TABLE4, study.cr_unstable)
+    worst3 = max(abs(r.rel_diff) for r in table3)
     worst_cell = max(abs(r.rel_diff) for r in cells)
-    worst3 = max(abs(r.rel_diff) for r in cells if r.quantity.startswith("Table 3"))
     holds = sum(c.holds for c in x.claims)
     low_share = min(float(s.band_power.share[0]) for s in study.spectra)
     return [

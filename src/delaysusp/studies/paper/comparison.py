@@ -27,7 +27,7 @@ from .data import (
 )
 from .results import DampingCase, PaperStudy
 
-__all__ = ["ComparisonRow", "Claim", "compare_with_paper", "paper_claims"]
+__all__ = ["ComparisonRow", "Claim", "compare_with_paper", "rms_cell_rows", "paper_claims"]
 
 
 @dataclass(frozen=True)
@@ -222,8 +222,8 @@ def _delay_rows(study: PaperStudy) -> list[ComparisonRow]:
     ]
 
 
-def _rms_rows(table: PrintedRmsTable, damping: DampingCase) -> list[ComparisonRow]:
-    """The RMS cells of Table 3 or 4."""
+def rms_cell_rows(table: PrintedRmsTable, damping: DampingCase) -> list[ComparisonRow]:
+    """The RMS cells of Table 3 or 4 (``damping``: the study's case of the table's ``c_r``)."""
     rows = []
     for tau, printed in table.cells.items():
         case = damping.case(tau)
@@ -270,8 +270,8 @@ def compare_with_paper(study: PaperStudy) -> list[ComparisonRow]:
         *_crossing_rows(study),
         *_phase_rows(study),
         *_delay_rows(study),
-        *_rms_rows(TABLE3, study.cr_stable),
-        *_rms_rows(TABLE4, study.cr_unstable),
+        *rms_cell_rows(TABLE3, study.cr_stable),
+        *rms_cell_rows(TABLE4, study.cr_unstable),
         *_growth_rows(TABLE4, study.cr_unstable),
     ]
 
