@@ -8,6 +8,7 @@ from pathlib import Path
 
 from .._util.progress import ProgressCallback
 from .common import CliError
+from .options import add_quiet_option
 from .progress import progress_bar
 
 NAME = "reproduce"
@@ -21,7 +22,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
         metavar="DIR",
         help="report directory (created; an earlier report there is replaced whole)",
     )
-    parser.add_argument("--quiet", action="store_true", help="no progress bar on stderr")
+    add_quiet_option(parser)
 
 
 def _part(bar: ProgressCallback | None, start: int, total: int) -> ProgressCallback | None:
@@ -49,10 +50,6 @@ def _check_destination(out: Path) -> None:
 def run(args: argparse.Namespace) -> int:
     out = Path(args.out)
     _check_destination(out)
-
-    import matplotlib
-
-    matplotlib.use("Agg")  # files only: no window, whatever the user's default backend
 
     from ..report.prose import comparison_counts_text
     from ..report.writer import WRITE_STEPS, NotAReportError, write_report

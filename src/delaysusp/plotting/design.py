@@ -2,16 +2,13 @@
 
 from __future__ import annotations
 
-import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from ..analysis.law_stability import LawStabilityChart  # noqa: E402
-from ..studies.delay_benefit import DelayStudy  # noqa: E402
-from ..studies.design import DesignResult  # noqa: E402
-from ..studies.pareto import ParetoFront  # noqa: E402
+from ..analysis.law_stability import LawStabilityChart
+from ..studies.delay_benefit import DelayStudy
+from ..studies.design import DesignResult
+from ..studies.pareto import ParetoFront
 
 __all__ = ["plot_pareto", "plot_law_chart", "plot_design"]
 

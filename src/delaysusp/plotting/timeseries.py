@@ -34,9 +34,6 @@ def plot_time_series(results: Sequence, labels: Sequence[str] | None = None, tit
     -------
     fig, axes
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
     from matplotlib.figure import Figure
 
     fig = Figure(figsize=(8, 7.5), layout="constrained")
