@@ -36,6 +36,14 @@ __all__ = [
 
 _POSITIVE = ("sprung_mass", "unsprung_mass", "suspension_stiffness", "tire_stiffness")
 _NONNEGATIVE = ("base_damping", "adjustable_damping")
+#: Table 2 of [1]_ [SI], without c_r (the paper varies it: 800 and 1300 N*s/m).
+_TABLE2 = {
+    "sprung_mass": 350.0,
+    "unsprung_mass": 40.0,
+    "suspension_stiffness": 27_000.0,
+    "tire_stiffness": 254_000.0,
+    "base_damping": 1_000.0,
+}
 
 
 @dataclass(frozen=True)
@@ -55,12 +63,22 @@ class QuarterCar:
     base_damping : float
         Instantaneous (undelayed) damping ``c2`` [N*s/m], >= 0.
     adjustable_damping : float
-        Adjustable damping ``c_r`` [N*s/m], >= 0, whose force acts with delay ``tau``.
+        Adjustable damping ``c_r`` [N*s/m], >= 0, whose force acts with delay
+        ``tau``. Default 0: no delayed damper, the passive car of ``c2`` alone.
+        The paper's car, :data:`PAPER_TABLE2` and :meth:`paper`, and every CLI
+        command default to ``c_r = 800`` N*s/m, the first case of section 4 of [1]_.
 
     Raises
     ------
     ValueError
         If a parameter is not a finite number in its allowed range.
+
+    Examples
+    --------
+    >>> QuarterCar.paper().adjustable_damping
+    800.0
+    >>> QuarterCar.paper(1300.0).adjustable_damping
+    1300.0
     """
 
     sprung_mass: float
@@ -84,6 +102,16 @@ class QuarterCar:
                 raise ValueError(f"{f.name} must be >= 0, got {value!r}")
             object.__setattr__(self, f.name, value)
 
+    @classmethod
+    def paper(cls, adjustable_damping: float = 800.0) -> QuarterCar:
+        """The car of Table 2 of [1]_ with adjustable damping ``c_r`` [N*s/m].
+
+        ``m2 = 350`` kg, ``m1 = 40`` kg, ``k2 = 27000`` N/m, ``k1 = 254000`` N/m,
+        ``c2 = 1000`` N*s/m. The default ``c_r = 800`` N*s/m is the paper's
+        delay-independent case (section 4); its second case is 1300.
+        """
+        return cls(**_TABLE2, adjustable_damping=adjustable_damping)
+
     def with_adjustable_damping(self, adjustable_damping: float) -> QuarterCar:
         """Return a copy with another adjustable damping ``c_r`` [N*s/m]."""
         return replace(self, adjustable_damping=adjustable_damping)
@@ -98,15 +126,9 @@ class QuarterCar:
         return asdict(self)
 
 
-#: The paper's Table 2 with c_r = 800 N*s/m, the delay-independent case of section 4.
-PAPER_TABLE2 = QuarterCar(
-    sprung_mass=350.0,
-    unsprung_mass=40.0,
-    suspension_stiffness=27_000.0,
-    tire_stiffness=254_000.0,
-    base_damping=1_000.0,
-    adjustable_damping=800.0,
-)
+#: The paper's Table 2 with c_r = 800 N*s/m, the delay-independent case of section 4
+#: (``QuarterCar.paper()``); the CLI's model defaults are read from it.
+PAPER_TABLE2 = QuarterCar.paper()
 
 
 def quarter_car_dde(car: QuarterCar) -> LinearDDE:
