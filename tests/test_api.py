@@ -8,6 +8,7 @@ import json
 import pytest
 
 from delaysusp.model.quarter_car import PAPER_TABLE2, QuarterCar
+from delaysusp.model.roads import ISO8608Road, ProfileRoad, SpeedBump
 
 from ._golden import run_cli
 
@@ -49,3 +50,50 @@ def test_cli_model_defaults_are_the_paper_car():
     # the CLI with no model flag analyses QuarterCar.paper() (c_r = 800)
     out = json.loads(run_cli(["stability", "--tau-max", "0.1", "--json"]))
     assert out["model"] == QuarterCar.paper().to_dict()
+
+
+# --- speeds carry their unit ---------------------------------------------------------
+
+
+@pytest.mark.parametrize("road", [SpeedBump, ISO8608Road])
+def test_old_speed_keyword_fails_loudly(road):
+    with pytest.raises(TypeError, match="speed"):
+        road(speed=10.0)
+
+
+def test_profile_road_refuses_the_old_speed_keyword():
+    with pytest.raises(TypeError, match="speed"):
+        ProfileRoad([0.0, 1.0], [0.0, 0.01], speed=10.0)
+
+
+@pytest.mark.parametrize(
+    "road,kw",
+    [
+        (SpeedBump, {}),
+        (ISO8608Road, {"road_class": "D", "seed": 3}),
+        (ProfileRoad, {"distance": [0.0, 1.0, 2.0], "height": [0.0, 0.01, 0.0]}),
+    ],
+)
+def test_at_kmh_converts_km_per_h_to_m_per_s(road, kw):
+    r = road.at_kmh(36.0, **kw)
+    assert r.speed_m_s == pytest.approx(10.0, rel=1e-15)
+    assert r.speed_kmh == pytest.approx(36.0, rel=1e-15)
+    assert road.at_kmh(90.0, **kw).speed_m_s == pytest.approx(25.0, rel=1e-15)
+
+
+def test_the_bump_default_is_the_papers_10_kmh():
+    assert SpeedBump().speed_kmh == pytest.approx(10.0, rel=1e-15)
+    assert SpeedBump.at_kmh(10.0) == SpeedBump()
+
+
+def test_at_kmh_refuses_two_speeds_and_bad_speeds():
+    with pytest.raises(TypeError, match="once"):
+        SpeedBump.at_kmh(10.0, speed_m_s=3.0)
+    with pytest.raises(ValueError, match="speed_kmh"):
+        SpeedBump.at_kmh(-10.0)
+
+
+@pytest.mark.parametrize("road", [SpeedBump, ISO8608Road, ProfileRoad])
+def test_speed_docstrings_give_the_unit(road):
+    assert "speed_m_s : float\n        Vehicle speed" in road.__doc__
+    assert "[m/s]" in road.__doc__.split("speed_m_s : float")[1].splitlines()[1]

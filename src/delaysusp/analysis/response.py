@@ -132,7 +132,7 @@ def iso8608_weighted_rms(car: QuarterCar, tau: float, road, *, points: int = 20_
     tau : float
         Delay [s].
     road : ISO8608Road
-        Road class and speed (its ``psd(n)`` and ``speed`` are used).
+        Road class and speed (its ``psd(n)`` and ``speed_m_s`` [m/s] are used).
     points : int
         Frequency nodes.
     """

@@ -111,8 +111,35 @@ class Road:
         raise NotImplementedError  # pragma: no cover
 
 
+class _DrivenRoad(Road):
+    """A road driven over at a constant speed, held as ``speed_m_s`` [m/s].
+
+    The unit is in the name: ``speed=`` is refused as an unknown keyword, so a
+    speed in km/h cannot pass for one in m/s unnoticed. :meth:`at_kmh` builds
+    the road from a speed in km/h.
+    """
+
+    speed_m_s: float
+
+    @property
+    def speed_kmh(self) -> float:
+        """Vehicle speed [km/h]."""
+        return self.speed_m_s / KMH
+
+    @classmethod
+    def at_kmh(cls, speed_kmh: float, /, **parameters):
+        """The road driven at ``speed_kmh`` [km/h]; ``parameters`` as for the constructor.
+
+        >>> SpeedBump.at_kmh(36.0).speed_m_s
+        10.0
+        """
+        if "speed_m_s" in parameters:
+            raise TypeError("give the speed once: at_kmh(speed_kmh) or the constructor's speed_m_s")
+        return cls(speed_m_s=_check("speed_kmh", speed_kmh, positive=True) * KMH, **parameters)
+
+
 @dataclass(frozen=True)
-class SpeedBump(Road):
+class SpeedBump(_DrivenRoad):
     """The paper's speed bump, eq. (39) of [1]_.
 
     .. math:: q(t) = \\frac{h}{2}\\left(1 - \\cos 2\\pi f (t - t_0)\\right),
@@ -138,7 +165,8 @@ class SpeedBump(Road):
     length : float
         Bump length ``L`` along the road [m], > 0. Default 0.3.
     speed_m_s : float
-        Vehicle speed ``v`` [m/s], > 0. Default 10 km/h (``10 * KMH``).
+        Vehicle speed ``v`` [m/s], > 0. Default 10 km/h (``10 * KMH``); see
+        also :meth:`at_kmh` and :attr:`speed_kmh`.
     start : float
         Time ``t0`` when the tire reaches the bump [s], >= 0. Default 0.25.
     """
@@ -356,7 +384,7 @@ def _dsmoothstep(u):
 
 
 @dataclass(frozen=True)
-class ISO8608Road(Road):
+class ISO8608Road(_DrivenRoad):
     """Random road of ISO 8608 class A-H by harmonic superposition [2]_.
 
     Displacement PSD ``G_d(n) = G_d(n0) (n / n0)^(-w)``, ``n0 = 0.1`` cycles/m,
@@ -364,8 +392,8 @@ class ISO8608Road(Road):
     (:data:`ISO8608_GD_N0`). The profile is a sum of ``harmonics`` cosines at
     log-spaced spatial frequencies in ``[n_min, n_max]`` with amplitudes
     ``sqrt(2 G_d(n_i) dn_i)`` and seeded uniform random phases, so its PSD
-    integrates to the standard's over each band. It is driven at ``speed``:
-    ``q(t) = r(v t) * ramp(t)``, where a C2 quintic ramp over ``ramp_time``
+    integrates to the standard's over each band. It is driven at ``v = speed_m_s``
+    [m/s]: ``q(t) = r(v t) * ramp(t)``, where a C2 quintic ramp over ``ramp_time``
     lets the car start from rest on a level road.
 
     Parameters
@@ -373,7 +401,7 @@ class ISO8608Road(Road):
     road_class : {"A", ..., "H"}
         ISO 8608 class.
     speed_m_s : float
-        Vehicle speed [m/s], > 0.
+        Vehicle speed [m/s], > 0. Default 20 m/s (72 km/h); see :meth:`at_kmh`.
     seed : int
         Seed for the phases (same seed -> same road).
     n_min, n_max : float
@@ -476,7 +504,7 @@ class ISO8608Road(Road):
 
 
 @dataclass(frozen=True, eq=False)
-class ProfileRoad(Road):
+class ProfileRoad(_DrivenRoad):
     """A measured profile driven at constant speed.
 
     Heights between samples follow a C2 cubic spline; the tire reaches the
@@ -491,7 +519,7 @@ class ProfileRoad(Road):
     height : array_like
         Heights [m].
     speed_m_s : float
-        Vehicle speed [m/s], > 0.
+        Vehicle speed [m/s], > 0. Default 10 m/s (36 km/h); see :meth:`at_kmh`.
     start : float
         Time the tire reaches the first sample [s], >= 0.
     """
