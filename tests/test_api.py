@@ -5,10 +5,13 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
 import pytest
 
 from delaysusp.model.quarter_car import PAPER_TABLE2, QuarterCar
 from delaysusp.model.roads import ISO8608Road, ProfileRoad, SpeedBump
+from delaysusp.signals.comfort import MAX_DT, weighted_rms, weighted_rms_fast
+from delaysusp.signals.timefreq import spectrogram, wavelet_scalogram
 
 from ._golden import run_cli
 
@@ -97,3 +100,56 @@ def test_at_kmh_refuses_two_speeds_and_bad_speeds():
 def test_speed_docstrings_give_the_unit(road):
     assert "speed_m_s : float\n        Vehicle speed" in road.__doc__
     assert "[m/s]" in road.__doc__.split("speed_m_s : float")[1].splitlines()[1]
+
+
+# --- a sampling rate where the time step belongs --------------------------------------
+
+
+def _sine_record(fs=500.0, f=5.0, seconds=20.0):
+    t = np.arange(0.0, seconds, 1.0 / fs)
+    return 2.0 * np.sin(2.0 * np.pi * f * t)
+
+
+@pytest.mark.parametrize("rms", [weighted_rms, weighted_rms_fast])
+def test_weighted_rms_refuses_a_sampling_rate_for_dt(rms):
+    a = _sine_record(fs=1000.0)
+    with pytest.raises(ValueError) as info:
+        rms(a, 1000.0)  # the rate [Hz], not the step: returned 6.8e-17 before
+    message = str(info.value)
+    assert "time step" in message and "sampling rate" in message
+    assert "dt = 1/1000" in message
+
+
+@pytest.mark.parametrize("rms", [weighted_rms, weighted_rms_fast])
+@pytest.mark.parametrize("dt", [0.6, 1.0, 2.0, 50.0])
+def test_weighted_rms_refuses_steps_too_coarse_for_wk(rms, dt):
+    with pytest.raises(ValueError, match="dt"):
+        rms(np.ones(64), dt)
+
+
+@pytest.mark.parametrize("rms", [weighted_rms, weighted_rms_fast])
+@pytest.mark.parametrize("dt", [0.0, -0.001, float("nan"), float("inf"), "0.001", True])
+def test_weighted_rms_refuses_non_steps(rms, dt):
+    with pytest.raises(ValueError, match="dt"):
+        rms(np.ones(64), dt)
+
+
+@pytest.mark.parametrize("rms", [weighted_rms, weighted_rms_fast])
+def test_weighted_rms_still_accepts_the_largest_step(rms):
+    # dt = MAX_DT (Nyquist 1 Hz) is the coarsest step still accepted; a numpy scalar works
+    assert MAX_DT == 0.5
+    assert np.isfinite(rms(np.ones(64), np.float64(MAX_DT)))
+
+
+def test_weighted_rms_with_the_step_gives_the_wk_gain():
+    # the right call on the same record: |W_k(5 Hz)| * amplitude / sqrt(2), ISO 2631-1 Table 3
+    a = _sine_record(fs=1000.0, seconds=40.0)
+    assert weighted_rms(a, 1.0 / 1000.0) == pytest.approx(1.039 * 2.0 / np.sqrt(2.0), rel=0.02)
+
+
+def test_spectrogram_refuses_a_time_step_for_the_sampling_rate():
+    x = _sine_record(fs=1000.0)
+    with pytest.raises(ValueError, match="fs = 1/0.001"):
+        spectrogram(x, 0.001)
+    with pytest.raises(ValueError, match="time step"):
+        wavelet_scalogram(x, 0.001)

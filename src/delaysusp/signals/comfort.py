@@ -32,6 +32,7 @@ __all__ = [
     "weighted_rms_fast",
     "wk_discrete",
     "weighted_rms_from_psd",
+    "MAX_DT",
 ]
 
 #: ISO 2631-1:1997 Table A.1 parameters of W_k [Hz] and quality factors.
@@ -72,19 +73,66 @@ def wk_weighting(frequencies_hz) -> np.ndarray:
     return np.polyval(num, s) / np.polyval(den, s)
 
 
+#: Largest time step [s] accepted: the Nyquist frequency ``0.5 / dt`` must reach 1 Hz,
+#: inside the W_k band (0.4 Hz high pass, peak gain 4-8 Hz). A larger ``dt`` is
+#: almost surely a sampling rate [Hz] passed in its place.
+MAX_DT = 0.5
+
+
+def _check_dt(dt: float) -> float:
+    """``dt`` [s] as a float, refused when it cannot be a time step for W_k."""
+    try:
+        if isinstance(dt, (bool, str, bytes)):
+            raise TypeError
+        dt = float(dt)
+    except (TypeError, ValueError):
+        raise ValueError(f"dt must be a number, the time step [s]; got {dt!r}") from None
+    if not (math.isfinite(dt) and dt > 0):
+        raise ValueError(f"dt must be > 0 [s], got {dt!r}")
+    if dt >= 1.0:
+        raise ValueError(
+            f"dt is the time step [s]; got {dt:g}, did you pass a sampling rate in Hz? "
+            f"use dt = 1/{dt:g}"
+        )
+    if dt > MAX_DT:
+        raise ValueError(
+            f"dt = {dt:g} s is too coarse for the W_k weighting: the Nyquist frequency "
+            f"0.5/dt = {0.5 / dt:.3g} Hz lies below 1 Hz (dt <= {MAX_DT:g} s needed)"
+        )
+    return dt
+
+
+def _check_record(acceleration, dt: float) -> np.ndarray:
+    a = np.asarray(acceleration, dtype=float)
+    if a.ndim != 1 or a.size < 2:
+        raise ValueError("acceleration must be a 1-D record of at least 2 samples")
+    _check_dt(dt)
+    if not np.all(np.isfinite(a)):
+        raise ValueError("acceleration record contains non-finite values")
+    return a
+
+
 def weighted_rms(acceleration, dt: float) -> float:
     """W_k-weighted RMS of an acceleration record [m/s^2] sampled every ``dt`` [s].
 
     The analogue filter is applied exactly for a piecewise-linear input
     (:func:`scipy.signal.lsim`), starting from rest.
+
+    Parameters
+    ----------
+    acceleration : array_like
+        Vertical acceleration samples [m/s^2], 1-D, at least 2.
+    dt : float
+        Time step between samples [s], ``0 < dt <= MAX_DT`` (0.5 s): the time step,
+        not the sampling rate (``dt = 1 / fs``).
+
+    Raises
+    ------
+    ValueError
+        A bad record, or a ``dt`` that cannot be a time step (``dt >= 1`` is
+        taken for a sampling rate in Hz and the message says so).
     """
-    a = np.asarray(acceleration, dtype=float)
-    if a.ndim != 1 or a.size < 2:
-        raise ValueError("acceleration must be a 1-D record of at least 2 samples")
-    if not (np.isfinite(dt) and dt > 0):
-        raise ValueError(f"dt must be > 0 [s], got {dt!r}")
-    if not np.all(np.isfinite(a)):
-        raise ValueError("acceleration record contains non-finite values")
+    a = _check_record(acceleration, dt)
     num, den = wk_transfer_function()
     t = np.arange(a.size) * dt
     _, y, _ = sps.lsim((num, den), a, t)
@@ -100,6 +148,7 @@ def wk_discrete(dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
     ``(Ad, Bd, Cd, Dd)``; kept in state-space form because the transfer
     function of the 8th-order filter at fine steps loses digits in its zeros.
     """
+    dt = _check_dt(dt)
     num, den = wk_transfer_function()
     a, b, c, d = sps.tf2ss(num, den)
     ad, bd, cd, dd, _ = sps.cont2discrete((a, b, c, d), float(dt), method="foh")
@@ -114,15 +163,10 @@ def wk_discrete(dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
 def weighted_rms_fast(acceleration, dt: float) -> float:
     """:func:`weighted_rms` by a compiled recursive filter (same result, far faster) [m/s^2].
 
-    Uses :func:`wk_discrete`; for sweeps and optimisation loops.
+    Uses :func:`wk_discrete`; for sweeps and optimisation loops. Arguments and
+    errors as :func:`weighted_rms`: ``dt`` is the time step [s].
     """
-    a = np.asarray(acceleration, dtype=float)
-    if a.ndim != 1 or a.size < 2:
-        raise ValueError("acceleration must be a 1-D record of at least 2 samples")
-    if not (np.isfinite(dt) and dt > 0):
-        raise ValueError(f"dt must be > 0 [s], got {dt!r}")
-    if not np.all(np.isfinite(a)):
-        raise ValueError("acceleration record contains non-finite values")
+    a = _check_record(acceleration, dt)
     from ..simulation._kernel import ss_filter
 
     y = ss_filter(*wk_discrete(float(dt)), np.ascontiguousarray(a))

@@ -28,9 +28,14 @@ __all__ = [
     "band_power",
     "parse_bands",
     "default_bands",
+    "MIN_SAMPLING_RATE",
 ]
 
 Method = Literal["stft", "cwt"]
+
+#: Smallest sampling rate [Hz] accepted: below 1 Hz the argument is almost surely a
+#: time step [s] passed where the rate belongs (vehicle signals live at 0.5-100 Hz).
+MIN_SAMPLING_RATE = 1.0
 
 
 @dataclass(frozen=True, eq=False)
@@ -134,6 +139,11 @@ def _check_signal(x, fs: float) -> np.ndarray:
         raise ValueError("signal contains non-finite values (a diverged simulation?)")
     if not (math.isfinite(fs) and fs > 0):
         raise ValueError(f"sampling rate must be > 0 [Hz], got {fs!r}")
+    if fs < MIN_SAMPLING_RATE:
+        raise ValueError(
+            f"fs is the sampling rate [Hz]; got {fs:g}, did you pass a time step in s? "
+            f"use fs = 1/{fs:g}"
+        )
     return x
 
 
@@ -164,7 +174,7 @@ def spectrogram(
     x : array_like
         Signal samples [unit].
     fs : float
-        Sampling rate [Hz].
+        Sampling rate [Hz], >= 1 (``fs = 1 / dt``: the rate, not the time step).
     segment_length : int, optional
         Window length [samples]; default :func:`default_segment_length`.
     hop : int, optional
