@@ -1,7 +1,12 @@
 import numpy as np
 import pytest
 
-from delaysusp.signals.comfort import weighted_rms, weighted_rms_from_psd, wk_weighting
+from delaysusp.signals.comfort import (
+    weighted_rms,
+    weighted_rms_fast,
+    weighted_rms_from_psd,
+    wk_weighting,
+)
 
 # ISO 2631-1:1997 Table 3, W_k weighting factors (x 1000 in the standard), at the
 # nominal one-third-octave frequencies [Hz].
@@ -62,3 +67,16 @@ def test_weighted_rms_rejects_bad_input():
         weighted_rms([1.0, np.nan, 2.0], 0.01)
     with pytest.raises(ValueError):
         weighted_rms([1.0, 2.0], 0.0)
+
+
+@pytest.mark.parametrize("dt", [1e-3, 7e-4, 5e-3])
+def test_compiled_filter_matches_lsim(dt):
+    # the deliberate pair: FOH state space in signals/_wk_filter.py vs scipy.signal.lsim
+    t = np.arange(0.0, 8.0, dt)
+    rng = np.random.default_rng(7)
+    a = (
+        np.sin(2 * np.pi * 1.3 * t)
+        + 0.5 * np.sin(2 * np.pi * 11.0 * t)
+        + 0.1 * rng.normal(size=t.size)
+    )
+    assert weighted_rms_fast(a, dt) == pytest.approx(weighted_rms(a, dt), rel=1e-6)

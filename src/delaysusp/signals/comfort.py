@@ -167,7 +167,7 @@ def weighted_rms_fast(acceleration, dt: float) -> float:
     errors as :func:`weighted_rms`: ``dt`` is the time step [s].
     """
     a = _check_record(acceleration, dt)
-    from ..simulation._kernel import ss_filter
+    from ._wk_filter import ss_filter  # numba: imported on first use
 
     y = ss_filter(*wk_discrete(float(dt)), np.ascontiguousarray(a))
     return float(np.sqrt(np.mean(y**2)))
