@@ -2,9 +2,11 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from numpy.testing import assert_allclose
 
 from delaysusp.analysis.quasipoly import (
     QuasiPolynomial,
+    quarter_car_coefficients,
     quarter_car_quasi_polynomial,
     quasi_polynomial_from_dde,
 )
@@ -89,3 +91,57 @@ def test_crossing_polynomial_is_f_of_equation_21():
 def test_quasi_polynomial_rejects_zero_p():
     with pytest.raises(ValueError):
         QuasiPolynomial(np.zeros(3), np.ones(2))
+
+
+def test_batched_closed_form_rows_are_the_scalar_closed_form():
+    """quarter_car_coefficients on arrays (the charts' path) gives each car's eq. (16)-(17)."""
+    rng = np.random.default_rng(3)
+    cars = [
+        QuarterCar(
+            sprung_mass=rng.uniform(200, 600),
+            unsprung_mass=rng.uniform(25, 70),
+            suspension_stiffness=rng.uniform(1e4, 6e4),
+            tire_stiffness=rng.uniform(1.5e5, 3.5e5),
+            base_damping=rng.uniform(300, 2500),
+            adjustable_damping=float(cr),
+        )
+        for cr in (0.0, 800.0, 1300.0, 4000.0)
+    ]
+    columns = {name: np.array([getattr(c, name) for c in cars]) for name in cars[0].to_dict()}
+    P, Q = quarter_car_coefficients(**columns)
+    assert P.shape == Q.shape == (len(cars), 5)
+    for car, p, q in zip(cars, P, Q, strict=True):
+        m1, m2 = car.unsprung_mass, car.sprung_mass
+        k1, k2 = car.tire_stiffness, car.suspension_stiffness
+        c2, cr = car.base_damping, car.adjustable_damping
+        # eq. (16)-(17) written out again, independently of the package
+        assert_allclose(p, [k1 * k2, k1 * c2, m2 * k1 + m2 * k2 + m1 * k2, (m1 + m2) * c2, m1 * m2])
+        assert_allclose(q, [0.0, k1 * cr, 0.0, (m1 + m2) * cr, 0.0])
+        scalar = quarter_car_quasi_polynomial(car)
+        assert np.array_equal(scalar.p, p)
+        assert np.array_equal(scalar.q, q[: len(scalar.q)]) and not np.any(q[len(scalar.q) :])
+
+
+def test_scalar_parameters_broadcast_against_an_array():
+    P, Q = quarter_car_coefficients(**{**PAPER_TABLE2.to_dict(), "adjustable_damping": [0.0, 1.0]})
+    assert P.shape == (2, 5) and np.array_equal(P[0], P[1])
+    assert_allclose(
+        Q[1],
+        quarter_car_quasi_polynomial(PAPER_TABLE2.with_adjustable_damping(1.0)).q.tolist() + [0.0],
+    )
+    assert not np.any(Q[0])
+
+
+def test_chart_coefficients_are_the_monic_closed_form():
+    from delaysusp.analysis.chart import _coefficients
+
+    cr = np.array([0.0, 800.0, 1300.0])
+    params = {k: np.full(3, v) for k, v in PAPER_TABLE2.to_dict().items()}
+    params["adjustable_damping"] = cr
+    P, Q = _coefficients(params)
+    for k, c in enumerate(cr):
+        qp = quarter_car_quasi_polynomial(PAPER_TABLE2.with_adjustable_damping(c))
+        lead = qp.p[-1]
+        assert_allclose(P[k], qp.p / lead, rtol=1e-15)
+        assert_allclose(Q[k, : len(qp.q)], qp.q / lead, rtol=1e-15)
+        assert P[k, -1] == 1.0

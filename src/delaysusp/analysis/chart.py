@@ -32,7 +32,7 @@ import numpy as np
 from .._util.progress import ProgressCallback, track
 from ..model.axes import Axis
 from ..model.quarter_car import QuarterCar, quarter_car_dde
-from .quasipoly import QuasiPolynomial
+from .quasipoly import QuasiPolynomial, quarter_car_coefficients
 from .roots import count_unstable_roots
 from .stability import GainInterval, analyze_delay_stability, delay_independent_gain_intervals
 
@@ -58,15 +58,9 @@ _FIELDS = (
 
 def _coefficients(params: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
     """Monic ``P`` and matching ``Q`` of eq. (16)-(17), shape (K, 5), ascending."""
-    m1, m2 = params["unsprung_mass"], params["sprung_mass"]
-    k1, k2 = params["tire_stiffness"], params["suspension_stiffness"]
-    c2, cr = params["base_damping"], params["adjustable_damping"]
-    lead = m1 * m2
-    S = m2 * k1 + m2 * k2 + m1 * k2
-    zero = np.zeros_like(m1)
-    P = np.stack([k1 * k2, k1 * c2, S, (m1 + m2) * c2, lead], axis=1) / lead[:, None]  # eq. (16)
-    Q = np.stack([zero, k1 * cr, zero, (m1 + m2) * cr, zero], axis=1) / lead[:, None]  # eq. (17)
-    return P, Q
+    P, Q = quarter_car_coefficients(**params)
+    lead = P[:, -1:]  # m1 m2
+    return P / lead, Q / lead
 
 
 def _polymul(a: np.ndarray, b: np.ndarray) -> np.ndarray:

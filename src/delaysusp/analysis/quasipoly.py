@@ -18,6 +18,7 @@ __all__ = [
     "QuasiPolynomial",
     "quasi_polynomial_from_dde",
     "quarter_car_quasi_polynomial",
+    "quarter_car_coefficients",
     "even_part_in_u",
 ]
 
@@ -195,16 +196,58 @@ def quasi_polynomial_from_dde(dde: LinearDDE) -> QuasiPolynomial:
     return QuasiPolynomial(p, q)
 
 
+def quarter_car_coefficients(
+    *,
+    sprung_mass,
+    unsprung_mass,
+    suspension_stiffness,
+    tire_stiffness,
+    base_damping,
+    adjustable_damping,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Coefficients of ``P`` and ``Q``, eq. (16)-(17) of Wang et al. (2023), for arrays of cars.
+
+    The one closed form of the quarter car's quasi-polynomial: the scalar
+    :func:`quarter_car_quasi_polynomial` and the batched stability charts
+    (:mod:`delaysusp.analysis.chart`) both use it.
+
+    Parameters
+    ----------
+    sprung_mass, unsprung_mass, suspension_stiffness, tire_stiffness, base_damping, adjustable_damping : float or array_like
+        The :class:`~delaysusp.model.quarter_car.QuarterCar` fields [SI]
+        (``m2``, ``m1``, ``k2``, ``k1``, ``c2``, ``c_r``), broadcast together.
+
+    Returns
+    -------
+    p, q : ndarray, shape (..., 5)
+        Ascending coefficients (``p[..., k]`` multiplies ``s**k``), not monic;
+        ``q[..., 4] = 0`` (``deg Q = 3``), so both stack alike.
+    """
+    m1, m2, k1, k2, c2, cr = np.broadcast_arrays(
+        *(
+            np.asarray(v, dtype=float)
+            for v in (
+                unsprung_mass,
+                sprung_mass,
+                tire_stiffness,
+                suspension_stiffness,
+                base_damping,
+                adjustable_damping,
+            )
+        )
+    )
+    stiffness_term = m2 * k1 + m2 * k2 + m1 * k2
+    zero = np.zeros_like(m1)
+    p = np.stack([k1 * k2, k1 * c2, stiffness_term, (m1 + m2) * c2, m1 * m2], axis=-1)  # eq. (16)
+    q = np.stack([zero, k1 * cr, zero, (m1 + m2) * cr, zero], axis=-1)  # eq. (17)
+    return p, q
+
+
 def quarter_car_quasi_polynomial(car: QuarterCar) -> QuasiPolynomial:
     """Closed form of eq. (16)-(17) of Wang et al. (2023).
 
     ``P(s) = m1 m2 s^4 + (m1 + m2) c2 s^3 + (m2 k1 + m2 k2 + m1 k2) s^2 + k1 c2 s + k1 k2``
-    and ``Q(s) = c_r ((m1 + m2) s^3 + k1 s)``, in [kg^2/s^4] scale (not monic).
+    and ``Q(s) = c_r ((m1 + m2) s^3 + k1 s)``, in [kg^2/s^4] scale (not monic);
+    computed by :func:`quarter_car_coefficients`.
     """
-    m1, m2 = car.unsprung_mass, car.sprung_mass
-    k1, k2 = car.tire_stiffness, car.suspension_stiffness
-    c2, cr = car.base_damping, car.adjustable_damping
-    stiffness_term = m2 * k1 + m2 * k2 + m1 * k2
-    p = [k1 * k2, k1 * c2, stiffness_term, (m1 + m2) * c2, m1 * m2]  # eq. (16)
-    q = [0.0, k1 * cr, 0.0, (m1 + m2) * cr]  # eq. (17)
-    return QuasiPolynomial(np.array(p), np.array(q))
+    return QuasiPolynomial(*quarter_car_coefficients(**car.to_dict()))
