@@ -8,6 +8,8 @@ import json
 import numpy as np
 import pytest
 
+from delaysusp.analysis.chart import stability_chart
+from delaysusp.model.axes import Axis, parse_axis
 from delaysusp.model.quarter_car import PAPER_TABLE2, QuarterCar
 from delaysusp.model.roads import ISO8608Road, ProfileRoad, SpeedBump
 from delaysusp.signals.comfort import MAX_DT, weighted_rms, weighted_rms_fast
@@ -153,3 +155,54 @@ def test_spectrogram_refuses_a_time_step_for_the_sampling_rate():
         spectrogram(x, 0.001)
     with pytest.raises(ValueError, match="time step"):
         wavelet_scalogram(x, 0.001)
+
+
+# --- stability_chart takes axis strings ------------------------------------------------
+
+
+def _same_chart(a, b):
+    assert a.x == b.x and a.y == b.y and a.car == b.car and a.tau == b.tau
+    assert np.array_equal(a.unstable_roots, b.unstable_roots)
+    for name in ("crossing_omega", "crossing_theta", "crossing_direction", "delay_independent"):
+        u, v = getattr(a, name), getattr(b, name)
+        assert (u is None and v is None) or np.array_equal(u, v, equal_nan=True), name
+    assert a.delay_independent_cr == b.delay_independent_cr
+    assert a.spot_checks == b.spot_checks
+
+
+def test_stability_chart_accepts_axis_strings():
+    car = QuarterCar.paper(1300.0)
+    with_strings = stability_chart("cr:500:3000:26", "tau:0:0.3:31", car, spot_checks=2)
+    with_axes = stability_chart(
+        parse_axis("cr:500:3000:26"), parse_axis("tau:0:0.3:31"), car, spot_checks=2
+    )
+    _same_chart(with_strings, with_axes)
+    # and an Axis built by hand, the mixed case
+    hand = Axis("cr", "adjustable_damping", 500.0, 3000.0, 26)
+    _same_chart(stability_chart(hand, "tau:0:0.3:31", car, spot_checks=2), with_axes)
+
+
+def test_stability_chart_strings_without_tau_axis():
+    a = stability_chart("k2:15000:40000:9", "m2:250:450:7", QuarterCar.paper(1300.0), tau=0.02)
+    b = stability_chart(
+        parse_axis("k2:15000:40000:9"),
+        parse_axis("m2:250:450:7"),
+        QuarterCar.paper(1300.0),
+        tau=0.02,
+    )
+    _same_chart(a, b)
+    assert a.unstable_roots.shape == (7, 9)
+
+
+def test_stability_chart_default_car_is_the_paper_car():
+    a = stability_chart("cr:500:3000:6", "tau:0:0.3:5", spot_checks=0)
+    assert a.car == QuarterCar.paper()
+
+
+def test_stability_chart_rejects_bad_axes():
+    with pytest.raises(ValueError, match="NAME:START:STOP:COUNT"):
+        stability_chart("cr:500:3000", "tau:0:0.3:5")
+    with pytest.raises(ValueError, match="unknown parameter"):
+        stability_chart("speed:0:1:3", "tau:0:0.3:5")
+    with pytest.raises(TypeError, match="x must be an Axis or a string"):
+        stability_chart(500.0, "tau:0:0.3:5")

@@ -30,7 +30,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from .._util.progress import ProgressCallback, track
-from ..model.axes import Axis
+from ..model.axes import Axis, parse_axis
 from ..model.quarter_car import QuarterCar, quarter_car_dde
 from .quasipoly import QuasiPolynomial, quarter_car_coefficients
 from .roots import count_unstable_roots
@@ -390,10 +390,21 @@ def _exact_counts(car_k: QuarterCar, taus: np.ndarray) -> np.ndarray:
         return np.array([count_unstable_roots(dde, float(t)) for t in taus])
 
 
+def _as_axis(axis: Axis | str, which: str) -> Axis:
+    if isinstance(axis, Axis):
+        return axis
+    if isinstance(axis, str):
+        return parse_axis(axis)
+    raise TypeError(
+        f"{which} must be an Axis or a string NAME:START:STOP:COUNT "
+        f"(e.g. 'cr:500:3000:251'), got {axis!r}"
+    )
+
+
 def stability_chart(
-    x: Axis,
-    y: Axis,
-    car: QuarterCar,
+    x: Axis | str,
+    y: Axis | str,
+    car: QuarterCar | None = None,
     *,
     tau: float | None = None,
     spot_checks: int = 8,
@@ -405,10 +416,14 @@ def stability_chart(
 
     Parameters
     ----------
-    x, y : Axis
-        Axes (:func:`~delaysusp.model.axes.parse_axis`); at most one is ``tau``.
-    car : QuarterCar
-        Values of the parameters not on an axis [SI].
+    x, y : Axis or str
+        Axes, as :class:`~delaysusp.model.axes.Axis` or as the strings
+        :func:`~delaysusp.model.axes.parse_axis` reads (``"cr:500:3000:251"``,
+        ``"tau:0:0.3:301"``); at most one is ``tau``.
+    car : QuarterCar, optional
+        Values of the parameters not on an axis [SI]; default the paper's car
+        :meth:`QuarterCar.paper() <delaysusp.model.quarter_car.QuarterCar.paper>`
+        (``c_r = 800`` N*s/m).
     tau : float, optional
         Fixed delay [s], required when neither axis is ``tau``.
     spot_checks : int
@@ -425,6 +440,8 @@ def stability_chart(
     import time
 
     t0 = time.perf_counter()
+    x, y = _as_axis(x, "x"), _as_axis(y, "y")
+    car = QuarterCar.paper() if car is None else car
     if x.parameter == y.parameter:
         raise ValueError(f"both axes are {x.parameter}; choose two different parameters")
     if x.is_delay or y.is_delay:
