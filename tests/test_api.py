@@ -9,11 +9,21 @@ import numpy as np
 import pytest
 
 from delaysusp.analysis.chart import stability_chart
+from delaysusp.analysis.locus import root_locus
+from delaysusp.analysis.quasipoly import (
+    QuasiPolynomial,
+    quarter_car_quasi_polynomial,
+    quasi_polynomial_from_dde,
+)
+from delaysusp.analysis.response import quarter_car_frequency_response
+from delaysusp.analysis.roots import characteristic_roots
+from delaysusp.analysis.routh import routh_table
+from delaysusp.analysis.stability import analyze_delay_stability, quarter_car_stability
 from delaysusp.model.axes import Axis, parse_axis
-from delaysusp.model.quarter_car import PAPER_TABLE2, QuarterCar
+from delaysusp.model.quarter_car import PAPER_TABLE2, QuarterCar, quarter_car_dde
 from delaysusp.model.roads import ISO8608Road, ProfileRoad, SpeedBump
 from delaysusp.signals.comfort import MAX_DT, weighted_rms, weighted_rms_fast
-from delaysusp.signals.timefreq import spectrogram, wavelet_scalogram
+from delaysusp.signals.timefreq import band_power, default_bands, spectrogram, wavelet_scalogram
 
 from ._golden import run_cli
 
@@ -206,3 +216,122 @@ def test_stability_chart_rejects_bad_axes():
         stability_chart("speed:0:1:3", "tau:0:0.3:5")
     with pytest.raises(TypeError, match="x must be an Axis or a string"):
         stability_chart(500.0, "tau:0:0.3:5")
+
+
+# --- short reprs ---------------------------------------------------------------------
+
+CAR_1300 = QuarterCar(**TABLE2, adjustable_damping=1300.0)
+
+
+def _short(text: str, limit: int = 220) -> str:
+    assert "\n" not in text and len(text) <= limit, text
+    assert "array(" not in text and "np.float" not in text, text
+    return text
+
+
+@pytest.fixture(scope="module")
+def analysis_1300():
+    return quarter_car_stability(CAR_1300, 0.5)
+
+
+def test_stability_analysis_repr(analysis_1300):
+    text = _short(repr(analysis_1300))
+    # critical delay from the analysis itself, printed to 6 decimals (paper: 0.0257 s)
+    assert text == (
+        "StabilityAnalysis(c_r=1300 N*s/m, stable at tau=0, critical delay "
+        f"{analysis_1300.critical_delay:.6f} s, "
+        f"{len(analysis_1300.stable_delay_intervals)} stable windows up to 0.5 s)"
+    )
+    assert "critical delay 0.0256" in text or "critical delay 0.0257" in text
+
+
+def test_stability_analysis_repr_of_the_delay_independent_car():
+    text = _short(repr(quarter_car_stability(QuarterCar.paper(800.0), 1.2)))
+    assert "c_r=800 N*s/m" in text and "stable for every delay" in text
+    assert "1 stable window up to 1.2 s" in text
+
+
+def test_stability_analysis_repr_without_a_gain():
+    qp = quasi_polynomial_from_dde(quarter_car_dde(CAR_1300))
+    text = _short(repr(analyze_delay_stability(qp, 0.5)))
+    assert text.startswith("StabilityAnalysis(stable at tau=0, critical delay")
+
+
+def test_stability_analysis_repr_unstable_at_zero_delay():
+    # s^2 - s + 1 + 0.1 s e^{-s tau}: two roots in the right half plane at tau = 0
+    text = _short(repr(analyze_delay_stability(QuasiPolynomial([1.0, -1.0, 1.0], [0.0, 0.1]), 1.0)))
+    assert "unstable at tau=0 (2 roots with Re s > 0)" in text
+
+
+def test_crossing_repr(analysis_1300):
+    first = analysis_1300.crossings[0]
+    text = _short(repr(first))
+    assert text.startswith(f"Crossing(omega={first.omega:.6g} rad/s")
+    assert "destabilising" in text and f"{len(first.delays)} delays" in text
+    assert all(_short(repr(c)) for c in analysis_1300.crossings)
+
+
+def test_characteristic_roots_repr():
+    r = characteristic_roots(quarter_car_dde(CAR_1300), 0.026, 5)
+    text = _short(repr(r))
+    top = r.roots[0]
+    assert top.real > 0  # just past the critical delay 0.02567 s
+    assert text.startswith("CharacteristicRoots(tau=0.026 s, 5 roots, rightmost +0.188")
+    assert f"±{top.imag:.5g}i 1/s" in text and "unstable" in text
+    stable = _short(repr(characteristic_roots(quarter_car_dde(CAR_1300), 0.02, 5)))
+    assert stable.endswith(", stable)")
+
+
+def test_root_locus_repr():
+    locus = root_locus(quarter_car_dde(CAR_1300), np.linspace(0.0, 0.05, 11), count=3)
+    text = _short(repr(locus))
+    assert text.startswith("RootLocus(11 delays 0..0.05 s, 3 branches, spectral abscissa")
+    # the first sign change is the critical delay, within the grid spacing 0.005 s
+    assert abs(locus.sign_changes()[0] - 0.02567) < 0.005
+    assert "crosses 0 near tau = 0.02" in text
+
+
+def test_stability_chart_repr():
+    chart = stability_chart("cr:500:3000:26", "tau:0:0.3:31", CAR_1300, spot_checks=3)
+    text = _short(repr(chart))
+    stable = int(np.sum(chart.unstable_roots == 0))
+    assert text.startswith(f"StabilityChart(cr 26 x tau 31, {stable}/806 cells stable")
+    assert "spot checks 3/3 agree" in text
+
+
+def test_frequency_response_repr():
+    fr = quarter_car_frequency_response(CAR_1300, 0.02, [1.0, 5.0, 10.0, 15.0])
+    text = _short(repr(fr))
+    assert text == (
+        "FrequencyResponse(tau=0.02 s, 4 frequencies 1..15 Hz, "
+        "outputs body_acceleration, suspension_travel, tire_load; stable)"
+    )
+    late = _short(repr(quarter_car_frequency_response(CAR_1300, 0.03, [1.0, 15.0])))
+    assert "unstable" in late
+
+
+def test_spectrogram_and_band_power_repr():
+    fs = 1000.0
+    t = np.arange(0.0, 4.0, 1.0 / fs)
+    spec = spectrogram(np.sin(2 * np.pi * 5.0 * t), fs)
+    text = _short(repr(spec))
+    assert text.startswith(f"Spectrogram(stft hann, {spec.frequencies.size} bins 0..500 Hz")
+    bp = band_power(spec, [(0.0, 20.0), (20.0, 500.0)])
+    text = _short(repr(bp))
+    assert bp.share[0] > 0.99  # a 5 Hz tone
+    assert (
+        text
+        == f"BandPower(0-20 Hz {100 * bp.share[0]:.1f} %, 20-500 Hz {100 * bp.share[1]:.1f} %; {spec.times.size} slices)"
+    )
+    many = _short(repr(band_power(spec, default_bands(500.0))))
+    assert "(25 bands)" in many
+
+
+def test_routh_and_quasi_polynomial_repr():
+    qp = quarter_car_quasi_polynomial(CAR_1300)
+    text = _short(repr(qp))
+    assert text.startswith("QuasiPolynomial(p=[6.858e+09, 2.54e+08,")  # k1 k2, k1 c2
+    assert _short(repr(routh_table(qp.at_zero_delay()))) == (
+        "RouthTable(degree 4, sign changes 0, stable)"
+    )
+    assert "unstable, 2 roots with Re s > 0" in repr(routh_table([1.0, -1.0, 1.0]))

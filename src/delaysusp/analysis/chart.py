@@ -112,6 +112,12 @@ class BatchedCrossings:
     direction: np.ndarray
     delicate: np.ndarray
 
+    def __repr__(self) -> str:
+        return (
+            f"BatchedCrossings({self.n0.size} quasi-polynomials, up to {self.omega.shape[1]} "
+            f"crossings each, {int(np.sum(self.delicate))} delicate)"
+        )
+
     @property
     def delay_independent(self) -> np.ndarray:
         """Stable for every delay: ``n0 = 0`` and no crossing (conditions a, b)."""
@@ -304,6 +310,22 @@ class StabilityChart:
     fallback_cells: int = 0
     spot_checks: list[SpotCheck] = field(default_factory=list)
     seconds: float = 0.0
+
+    def __repr__(self) -> str:
+        counts = self.unstable_roots
+        parts = [
+            f"{self.x.name} {self.x.count} x {self.y.name} {self.y.count}"
+            + ("" if self.tau is None else f" at tau={self.tau:g} s"),
+            f"{int(np.sum(counts == 0))}/{counts.size} cells stable",
+        ]
+        if counts.max() > 0:
+            parts.append(f"at most {int(counts.max())} roots with Re s > 0")
+        if self.fallback_cells:
+            parts.append(f"{self.fallback_cells} exact-fallback cells")
+        if self.spot_checks:
+            agree = sum(c.agree for c in self.spot_checks)
+            parts.append(f"spot checks {agree}/{len(self.spot_checks)} agree")
+        return f"StabilityChart({', '.join(parts)})"
 
     @property
     def stable(self) -> np.ndarray:

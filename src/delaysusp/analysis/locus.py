@@ -42,6 +42,23 @@ class RootLocus:
     nodes: np.ndarray
     converged: np.ndarray
 
+    def __repr__(self) -> str:
+        t, a = self.taus, self.spectral_abscissa
+        parts = [
+            f"{t.size} delays {t.min():g}..{t.max():g} s",
+            f"{self.roots.shape[1]} branches",
+            f"spectral abscissa {np.nanmin(a):+.4g}..{np.nanmax(a):+.4g} 1/s",
+        ]
+        zeros = self.sign_changes()
+        if zeros.size:
+            shown = ", ".join(f"{z:.5g}" for z in zeros[:3]) + (", ..." if zeros.size > 3 else "")
+            parts.append(f"crosses 0 near tau = {shown} s")
+        else:
+            parts.append("no sign change")
+        if not np.all(self.converged):
+            parts.append(f"not converged at {int(np.sum(~self.converged))} of {t.size} delays")
+        return f"RootLocus({', '.join(parts)})"
+
     def sign_changes(self) -> np.ndarray:
         """Delays [s] between grid points where the spectral abscissa changes sign
         (linear interpolation)."""

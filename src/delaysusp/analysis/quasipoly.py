@@ -56,6 +56,12 @@ class QuasiPolynomial:
         object.__setattr__(self, "p", p)
         object.__setattr__(self, "q", q)
 
+    def __repr__(self) -> str:
+        def coeffs(c: np.ndarray) -> str:
+            return "[" + ", ".join(f"{v:.6g}" for v in c) + "]"
+
+        return f"QuasiPolynomial(p={coeffs(self.p)}, q={coeffs(self.q)})"
+
     @property
     def degree(self) -> int:
         """Degree of ``P`` (the number of characteristic roots at tau = 0 for retarded D)."""

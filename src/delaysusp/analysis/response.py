@@ -52,6 +52,15 @@ class FrequencyResponse:
     responses: dict[str, np.ndarray]
     stable: bool
 
+    def __repr__(self) -> str:
+        f = self.frequencies_hz
+        span = f"{f.size} frequencies {f.min():g}..{f.max():g} Hz" if f.size else "no frequency"
+        verdict = "stable" if self.stable else "unstable: not a steady state"
+        return (
+            f"FrequencyResponse(tau={self.tau:g} s, {span}, "
+            f"outputs {', '.join(self.responses)}; {verdict})"
+        )
+
     def gain(self, name: str) -> np.ndarray:
         """``|H|`` of one output."""
         return np.abs(self.responses[name])

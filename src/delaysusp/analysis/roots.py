@@ -301,6 +301,24 @@ class CharacteristicRoots:
     def __len__(self) -> int:
         return len(self.roots)
 
+    def __repr__(self) -> str:
+        if not len(self.roots):
+            return f"CharacteristicRoots(tau={self.tau:g} s, no roots)"
+        top = self.roots[0]
+        if top.real > 0:
+            more = "+" if self.roots[-1].real > 0 else ""  # every root given is unstable
+            verdict = f"unstable, {self.unstable_count}{more} roots with Re s > 0"
+        elif top.real < 0:
+            verdict = "stable"
+        else:
+            verdict = "marginal"
+        if not self.converged:
+            verdict += ", not converged"
+        return (
+            f"CharacteristicRoots(tau={self.tau:g} s, {len(self.roots)} roots, "
+            f"rightmost {_format_root(top)} 1/s, {verdict})"
+        )
+
     @property
     def spectral_abscissa(self) -> float:
         """Largest real part of a characteristic root [1/s]."""
@@ -352,6 +370,14 @@ class CharacteristicRoots:
 # ---------------------------------------------------------------------------
 # driver
 # ---------------------------------------------------------------------------
+
+
+def _format_root(s: complex) -> str:
+    """``"+0.1884±94.997i"`` (a pair once, ``Im >= 0``) or ``"-3.2"`` (real) [1/s]."""
+    s = complex(s)
+    if s.imag == 0.0:
+        return f"{s.real:+.5g}"
+    return f"{s.real:+.5g}±{abs(s.imag):.5g}i"
 
 
 def _upper(ev: np.ndarray) -> np.ndarray:

@@ -42,6 +42,19 @@ class RouthTable:
     imaginary_axis_roots: int
     stable: bool
 
+    def __repr__(self) -> str:
+        degree = len(self.rows) - 1
+        if self.stable:
+            verdict = "stable"
+        elif self.unstable_roots:
+            verdict = f"unstable, {self.unstable_roots} roots with Re s > 0"
+        else:
+            verdict = "not asymptotically stable"
+        if self.imaginary_axis_roots:
+            verdict += f", {self.imaginary_axis_roots} roots on the imaginary axis"
+        kind = "" if self.regular else ", irregular (zero in the first column)"
+        return f"RouthTable(degree {degree}, sign changes {self.sign_changes}{kind}, {verdict})"
+
     def to_dict(self) -> dict:
         return {
             "rows": self.rows,

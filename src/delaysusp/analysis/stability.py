@@ -87,6 +87,20 @@ class Crossing:
         """Spacing ``2 pi / omega`` of successive critical delays [s] (eq. 34)."""
         return TWO_PI / self.omega
 
+    def __repr__(self) -> str:
+        head = f"Crossing(omega={self.omega:.6g} rad/s ({self.frequency_hz:.4g} Hz)"
+        if self.q_vanishes:
+            return f"{head}, Q(i omega) = 0: a root for every delay)"
+        kind = {1: "destabilising", -1: "stabilising"}.get(self.direction, "touching")
+        n = len(self.delays)
+        if n == 0:
+            delays = "no delay in range"
+        elif n == 1:
+            delays = f"delay {self.delays[0]:.6g} s"
+        else:
+            delays = f"{n} delays {self.delays[0]:.6g} s + k*{self.period_of_delays:.6g} s"
+        return f"{head}, theta={self.theta:.5g} rad, {kind}, {delays})"
+
     def to_dict(self) -> dict:
         return {
             "omega": self.omega,
@@ -197,6 +211,29 @@ class StabilityAnalysis:
     notes: list[str] = field(default_factory=list)
     delay_independent_gain: list[GainInterval] | None = None
     gain_name: str = "gain"
+    #: The gain's value for this quasi-polynomial (``c_r`` [N*s/m] for the quarter car), if known.
+    gain_value: float | None = None
+
+    def __repr__(self) -> str:
+        parts = []
+        if self.gain_value is not None:
+            if self.gain_name == "cr":
+                parts.append(f"c_r={self.gain_value:g} N*s/m")
+            else:
+                parts.append(f"{self.gain_name}={self.gain_value:g}")
+        if self.tau0_stable:
+            parts.append("stable at tau=0")
+        else:
+            parts.append(f"unstable at tau=0 ({self.unstable_roots_tau0} roots with Re s > 0)")
+        if self.delay_independent:
+            parts.append("stable for every delay")
+        elif self.critical_delay is None:
+            parts.append(f"no critical delay up to {self.tau_max:g} s")
+        else:
+            parts.append(f"critical delay {self.critical_delay:.6f} s")
+        n = len(self.stable_delay_intervals)
+        parts.append(f"{n} stable window{'' if n == 1 else 's'} up to {self.tau_max:g} s")
+        return f"StabilityAnalysis({', '.join(parts)})"
 
     def unstable_roots_at(self, tau: float) -> int:
         """Right-half-plane roots just after delay ``tau`` [s] (at it, if no crossing there)."""
@@ -512,4 +549,5 @@ def quarter_car_stability(car: QuarterCar, tau_max: float = 1.0) -> StabilityAna
     unit = quasi_polynomial_from_dde(quarter_car_dde(car.with_adjustable_damping(1.0)))
     result.delay_independent_gain = delay_independent_gain_intervals(unit.p, unit.q)
     result.gain_name = "cr"
+    result.gain_value = car.adjustable_damping
     return result

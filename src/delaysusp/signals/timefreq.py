@@ -72,6 +72,15 @@ class Spectrogram:
     #: the record's abrupt start or end as a broadband step, so figures skip them.
     interior: slice = field(default_factory=lambda: slice(None))
 
+    def __repr__(self) -> str:
+        f, t = self.frequencies, self.times
+        method = self.method + (f" {self.window}" if self.window else "")
+        return (
+            f"Spectrogram({method}, {f.size} bins {f.min():g}..{f.max():g} Hz "
+            f"(delta_f {self.delta_f:.4g} Hz), {t.size} slices {t.min():.4g}..{t.max():.4g} s "
+            f"(delta_t {self.delta_t:.4g} s), signal energy {self.signal_energy:.4g})"
+        )
+
     @property
     def psd(self) -> np.ndarray:
         """Power spectral density [unit^2/Hz] per cell: energy / (delta_t delta_f)."""
@@ -120,6 +129,15 @@ class BandPower:
     total_energy: float
     #: Slices wholly inside the record (see :attr:`Spectrogram.interior`).
     interior: slice = field(default_factory=lambda: slice(None))
+
+    def __repr__(self) -> str:
+        shares = [
+            f"{lo:g}-{hi:g} Hz {100 * s:.1f} %"
+            for (lo, hi), s in zip(self.bands, self.share, strict=True)
+        ]
+        if len(shares) > 4:
+            shares = [*shares[:3], f"... ({len(shares)} bands)"]
+        return f"BandPower({', '.join(shares)}; {self.times.size} slices)"
 
     def to_dict(self) -> dict:
         return {
