@@ -4,9 +4,14 @@ arguments, short reprs and ``.plot()`` methods of the model, analysis and signal
 from __future__ import annotations
 
 import json
+import os
+import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
+from numpy.testing import assert_allclose
 
 from delaysusp.analysis.chart import stability_chart
 from delaysusp.analysis.locus import root_locus
@@ -335,3 +340,186 @@ def test_routh_and_quasi_polynomial_repr():
         "RouthTable(degree 4, sign changes 0, stable)"
     )
     assert "unstable, 2 roots with Re s > 0" in repr(routh_table([1.0, -1.0, 1.0]))
+
+
+# --- .plot() returns the figure --------------------------------------------------------
+
+
+@pytest.fixture
+def agg():
+    matplotlib = pytest.importorskip("matplotlib")
+    matplotlib.use("Agg")  # the test selects the backend; the library never does
+    import matplotlib.pyplot as plt
+
+    yield plt
+    plt.close("all")
+
+
+def test_stability_chart_plot(agg):
+    from matplotlib.collections import QuadMesh
+    from matplotlib.figure import Figure
+
+    chart = stability_chart("cr:500:3000:11", "tau:0:0.3:13", CAR_1300, spot_checks=0)
+    fig = chart.plot()
+    assert isinstance(fig, Figure)
+    ax = fig.axes[0]
+    mesh = next(c for c in ax.collections if isinstance(c, QuadMesh))
+    assert np.array_equal(np.asarray(mesh.get_array()).reshape(13, 11), chart.unstable_roots)
+    assert ax.get_xlabel() == chart.x.label and ax.get_ylabel() == chart.y.label
+    # on a given Axes, without the crossing curves
+    fig2, ax2 = agg.subplots()
+    assert chart.plot(ax=ax2, curves=False) is fig2
+    assert not ax2.get_lines()
+
+
+def test_root_locus_plot(agg):
+    from matplotlib.figure import Figure
+
+    locus = root_locus(quarter_car_dde(CAR_1300), np.linspace(0.0, 0.06, 7), count=2)
+    fig = locus.plot()
+    assert isinstance(fig, Figure)
+    line = fig.axes[0].get_lines()[0]
+    assert np.array_equal(line.get_xdata(), locus.taus)
+    assert np.array_equal(line.get_ydata(), locus.spectral_abscissa)
+    # with the analysis: its crossing delays in range are drawn as vertical lines
+    analysis = quarter_car_stability(CAR_1300, 0.06)
+    fig2, ax2 = agg.subplots()
+    assert locus.plot(ax=ax2, analysis=analysis) is fig2
+    switches = [sw.tau for sw in analysis.switches if sw.tau <= 0.06]
+    assert len(ax2.get_lines()) == 2 + len(switches)  # curve, zero line, one per switch
+
+
+def test_characteristic_roots_plot(agg):
+    from matplotlib.figure import Figure
+
+    r = characteristic_roots(quarter_car_dde(CAR_1300), 0.026, 4)
+    fig = r.plot()
+    assert isinstance(fig, Figure)
+    xs = np.concatenate(
+        [ln.get_xdata() for ln in fig.axes[0].get_lines() if ln.get_marker() == "o"]
+    )
+    ys = np.concatenate(
+        [ln.get_ydata() for ln in fig.axes[0].get_lines() if ln.get_marker() == "o"]
+    )
+    # each root and its conjugate
+    assert_allclose(np.sort(xs), np.sort(np.concatenate([r.roots.real, r.roots.real])))
+    assert_allclose(np.sort(ys), np.sort(np.concatenate([r.roots.imag, -r.roots.imag])))
+
+
+def test_frequency_response_plot(agg):
+    from matplotlib.figure import Figure
+
+    f = np.geomspace(0.5, 50.0, 60)
+    fr = quarter_car_frequency_response(CAR_1300, 0.02, f)
+    fig = fr.plot()
+    assert isinstance(fig, Figure) and len(fig.axes) == 3
+    for ax, name in zip(fig.axes, fr.responses, strict=True):
+        assert_allclose(ax.get_lines()[0].get_ydata(), fr.gain(name))
+    fig2, ax2 = agg.subplots()
+    assert fr.plot(ax=ax2, outputs=["tire_load"]) is fig2
+    assert_allclose(ax2.get_lines()[0].get_ydata(), fr.gain("tire_load"))
+    with pytest.raises(ValueError, match="one Axes per output"):
+        fr.plot(ax=ax2)  # three outputs, one Axes
+
+
+def test_spectrogram_and_band_power_plot(agg):
+    from matplotlib.collections import QuadMesh
+    from matplotlib.figure import Figure
+
+    fs = 500.0
+    t = np.arange(0.0, 6.0, 1.0 / fs)
+    spec = spectrogram(np.sin(2 * np.pi * 12.0 * t), fs)
+    fig = spec.plot(signal="body_acceleration", fmax=50.0, crossings_hz=[15.0])
+    assert isinstance(fig, Figure)
+    ax = fig.axes[0]
+    mesh = next(c for c in ax.collections if isinstance(c, QuadMesh))
+    keep = spec.frequencies <= 50.0
+    shown = np.asarray(mesh.get_array()).reshape(keep.sum(), -1)
+    assert_allclose(shown, spec.psd_db()[keep][:, spec.interior])
+    assert "body acceleration" in ax.get_title().lower()
+    bp = band_power(spec, [(0.0, 20.0), (20.0, 250.0)])
+    fig = bp.plot(signal="body_acceleration")
+    assert isinstance(fig, Figure) and len(fig.axes[0].get_lines()) == 2
+
+
+def test_plot_functions_keep_their_old_calls(agg):
+    # report/ and cli/ call these without the new keywords
+    from delaysusp.plotting.timefreq import plot_frequency_response, plot_spectrograms
+
+    fs = 500.0
+    t = np.arange(0.0, 4.0, 1.0 / fs)
+    spec = spectrogram(np.sin(2 * np.pi * 12.0 * t), fs)
+    fig, axes = plot_spectrograms({("body_acceleration", 0.02): spec}, fmax=40.0)
+    assert axes.shape == (1, 1)
+    fr = quarter_car_frequency_response(CAR_1300, 0.02, [1.0, 2.0, 5.0])
+    fig, axes = plot_frequency_response([fr, fr], crossings_hz=[1.5])
+    assert axes.shape == (3, 1) and len(axes[0, 0].get_lines()) >= 2
+
+
+# --- the computing core stays a library ------------------------------------------------
+
+CORE_MODULES = [
+    "delaysusp.model.quarter_car",
+    "delaysusp.model.dde",
+    "delaysusp.model.roads",
+    "delaysusp.analysis.quasipoly",
+    "delaysusp.analysis.routh",
+    "delaysusp.analysis.realroots",
+    "delaysusp.analysis.stability",
+    "delaysusp.analysis.roots",
+    "delaysusp.analysis.locus",
+    "delaysusp.analysis.chart",
+    "delaysusp.analysis.response",
+    "delaysusp.signals.comfort",
+    "delaysusp.signals.timefreq",
+    "delaysusp.signals.indices",
+]
+#: Nothing of these may be loaded by the model, analysis and signals layers.
+FORBIDDEN = ("matplotlib", "tqdm", "delaysusp.cli", "delaysusp.plotting", "delaysusp.report")
+
+
+def _modules_after_import(module: str) -> list[str]:
+    code = f"import sys, {module}; print('\\n'.join(sorted(sys.modules)))"
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, env=_env()
+    ).stdout
+    return out.split()
+
+
+def _env():
+    import delaysusp
+
+    env = dict(os.environ)
+    src = str(Path(delaysusp.__file__).resolve().parents[1])
+    env["PYTHONPATH"] = os.pathsep.join([src, env.get("PYTHONPATH", "")])
+    return env
+
+
+@pytest.mark.parametrize("module", CORE_MODULES)
+def test_core_module_imports_no_plotting_progress_or_cli(module):
+    loaded = _modules_after_import(module)
+    assert module in loaded  # the import did happen
+    bad = [m for m in loaded if any(m == f or m.startswith(f + ".") for f in FORBIDDEN)]
+    assert not bad, f"{module} imports {bad}"
+
+
+def test_the_import_check_can_fail():
+    loaded = _modules_after_import("delaysusp.plotting.chart")
+    assert "matplotlib" in loaded
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="plotting/__init__.py still calls matplotlib.use('Agg') (issue 10 item 4)",
+)
+def test_plot_keeps_the_users_matplotlib_backend():
+    code = (
+        "import matplotlib; matplotlib.use('svg')\n"
+        "from delaysusp.analysis.chart import stability_chart\n"
+        "stability_chart('cr:500:3000:3', 'tau:0:0.3:3', spot_checks=0).plot()\n"
+        "print(matplotlib.get_backend())"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, env=_env()
+    ).stdout
+    assert out.strip().lower() == "svg"

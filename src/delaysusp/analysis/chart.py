@@ -327,6 +327,17 @@ class StabilityChart:
             parts.append(f"spot checks {agree}/{len(self.spot_checks)} agree")
         return f"StabilityChart({', '.join(parts)})"
 
+    def plot(self, ax=None, **kwargs):
+        """Draw the chart; returns the matplotlib Figure.
+
+        :func:`delaysusp.plotting.chart.plot_stability_chart` (imported here: the
+        analysis layer loads matplotlib only when a figure is wanted); ``ax`` an
+        Axes to draw on, ``kwargs`` its options (``curves``).
+        """
+        from ..plotting.chart import plot_stability_chart
+
+        return plot_stability_chart(self, ax, **kwargs)[0]
+
     @property
     def stable(self) -> np.ndarray:
         """Cells with no root in the closed right half plane ... strictly: count 0."""

@@ -59,6 +59,19 @@ class RootLocus:
             parts.append(f"not converged at {int(np.sum(~self.converged))} of {t.size} delays")
         return f"RootLocus({', '.join(parts)})"
 
+    def plot(self, ax=None, **kwargs):
+        """Spectral abscissa vs delay; returns the matplotlib Figure.
+
+        :func:`delaysusp.plotting.roots.plot_spectral_abscissa` (imported here: the
+        analysis layer loads matplotlib only when a figure is wanted); ``ax`` an
+        Axes to draw on, ``kwargs`` its options (``analysis``: a
+        :class:`~delaysusp.analysis.stability.StabilityAnalysis` whose crossing
+        delays and stable windows are marked).
+        """
+        from ..plotting.roots import plot_spectral_abscissa
+
+        return plot_spectral_abscissa(self, ax=ax, **kwargs)[0]
+
     def sign_changes(self) -> np.ndarray:
         """Delays [s] between grid points where the spectral abscissa changes sign
         (linear interpolation)."""

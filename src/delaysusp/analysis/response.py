@@ -61,6 +61,26 @@ class FrequencyResponse:
             f"outputs {', '.join(self.responses)}; {verdict})"
         )
 
+    def plot(self, ax=None, *, outputs=None, **kwargs):
+        """Gain of each output vs frequency, log-log; returns the matplotlib Figure.
+
+        :func:`delaysusp.plotting.timefreq.plot_frequency_response` (imported here:
+        the analysis layer loads matplotlib only when a figure is wanted).
+
+        Parameters
+        ----------
+        ax : Axes or sequence of Axes, optional
+            One per output; default a new figure.
+        outputs : sequence of str, optional
+            Output names to draw; default all of :attr:`responses`.
+        **kwargs
+            Options of the plotting function (``crossings_hz``).
+        """
+        from ..plotting.timefreq import plot_frequency_response
+
+        names = tuple(self.responses) if outputs is None else tuple(outputs)
+        return plot_frequency_response([self], outputs=names, axes=ax, **kwargs)[0]
+
     def gain(self, name: str) -> np.ndarray:
         """``|H|`` of one output."""
         return np.abs(self.responses[name])

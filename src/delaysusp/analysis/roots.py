@@ -319,6 +319,16 @@ class CharacteristicRoots:
             f"rightmost {_format_root(top)} 1/s, {verdict})"
         )
 
+    def plot(self, ax=None):
+        """Roots (and conjugates) in the complex plane; returns the matplotlib Figure.
+
+        :func:`delaysusp.plotting.roots.plot_roots` (imported here: the analysis
+        layer loads matplotlib only when a figure is wanted); ``ax`` an Axes to draw on.
+        """
+        from ..plotting.roots import plot_roots
+
+        return plot_roots(self, ax)[0]
+
     @property
     def spectral_abscissa(self) -> float:
         """Largest real part of a characteristic root [1/s]."""

@@ -2,15 +2,12 @@
 
 from __future__ import annotations
 
-import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from ..analysis.locus import RootLocus  # noqa: E402
-from ..analysis.roots import CharacteristicRoots  # noqa: E402
-from ..analysis.stability import StabilityAnalysis  # noqa: E402
+from ..analysis.locus import RootLocus
+from ..analysis.roots import CharacteristicRoots
+from ..analysis.stability import StabilityAnalysis
 
 __all__ = ["plot_roots", "plot_spectral_abscissa"]
 

@@ -4,17 +4,20 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from ..analysis.response import FrequencyResponse  # noqa: E402
+from ..analysis.response import FrequencyResponse
 from ..model.outputs import OUTPUTS
-from ..signals.timefreq import BandPower, Spectrogram  # noqa: E402
+from ..signals.timefreq import BandPower, Spectrogram
 
-__all__ = ["plot_spectrograms", "plot_band_power", "plot_frequency_response"]
+__all__ = [
+    "plot_spectrogram",
+    "plot_spectrograms",
+    "plot_band_power",
+    "plot_band_power_over_time",
+    "plot_frequency_response",
+]
 
 
 def _psd_unit(unit: str) -> str:
@@ -32,6 +35,65 @@ def _mark_crossings(ax, crossings_hz: Sequence[float], fmax: float, horizontal: 
             (ax.axhline if horizontal else ax.axvline)(
                 f, **kw, label="crossing ω/2π" if i == 0 else None
             )
+
+
+def _draw_spectrogram(ax, spec: Spectrogram, vmin: float, vmax: float, fmax: float | None):
+    """PSD [dB] of the interior slices on ``ax``; returns the mesh and the top frequency."""
+    f_top = fmax or float(spec.frequencies[-1])
+    keep = spec.frequencies <= f_top
+    cols = spec.interior  # edge slices see the record's ends as broadband steps
+    mesh = ax.pcolormesh(
+        spec.times[cols],
+        spec.frequencies[keep],
+        spec.psd_db()[keep][:, cols],
+        shading="nearest",
+        vmin=vmin,
+        vmax=vmax,
+        cmap="magma",
+        rasterized=True,
+    )
+    return mesh, f_top
+
+
+def plot_spectrogram(
+    spec: Spectrogram,
+    ax=None,
+    *,
+    signal: str = "",
+    fmax: float | None = None,
+    dynamic_range_db: float = 80.0,
+    crossings_hz: Sequence[float] = (),
+):
+    """One spectrogram: PSD [dB] over time [s] and frequency [Hz], with a colour bar.
+
+    Parameters
+    ----------
+    spec : Spectrogram
+    ax : matplotlib Axes, optional
+        Where to draw; default a new figure.
+    signal : str
+        Output name (``body_acceleration``, ...) for the title and the unit.
+    fmax : float, optional
+        Highest frequency shown [Hz].
+    dynamic_range_db : float
+        Colour range below the maximum [dB].
+    crossings_hz : sequence of float
+        Frequencies [Hz] drawn as dashed lines (crossings ``omega_i / 2 pi``).
+
+    Returns
+    -------
+    fig, ax
+    """
+    fig, ax = (ax.figure, ax) if ax is not None else plt.subplots(figsize=(6.5, 4))
+    top = float(np.max(spec.psd_db()[:, spec.interior]))
+    mesh, f_top = _draw_spectrogram(ax, spec, top - dynamic_range_db, top, fmax)
+    _mark_crossings(ax, crossings_hz, f_top, horizontal=True)
+    label, unit = SIGNAL_LABELS.get(signal, (signal or "signal", "unit²/Hz"))
+    ax.set_title(f"{label}: {spec.method} spectrogram", fontsize=9)
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("frequency [Hz]")
+    fig.colorbar(mesh, ax=ax, label=f"PSD [dB re 1 {unit}]")
+    return fig, ax
 
 
 def plot_spectrograms(
@@ -67,19 +129,7 @@ def plot_spectrograms(
         mesh = None
         for c, (tau, spec) in enumerate(zip(taus, specs, strict=True)):
             ax = axes[r, c]
-            f_top = fmax or float(spec.frequencies[-1])
-            keep = spec.frequencies <= f_top
-            cols = spec.interior  # edge slices see the record's ends as broadband steps
-            mesh = ax.pcolormesh(
-                spec.times[cols],
-                spec.frequencies[keep],
-                spec.psd_db()[keep][:, cols],
-                shading="nearest",
-                vmin=vmin,
-                vmax=top,
-                cmap="magma",
-                rasterized=True,
-            )
+            mesh, f_top = _draw_spectrogram(ax, spec, vmin, top, fmax)
             _mark_crossings(ax, crossings_hz, f_top, horizontal=True)
             label, _ = SIGNAL_LABELS.get(name, (name, ""))
             ax.set_title(f"{label}, τ = {tau:g} s", fontsize=9)
@@ -105,21 +155,39 @@ def plot_band_power(results: dict[float, BandPower], *, signal: str = ""):
     )
     label, unit = SIGNAL_LABELS.get(signal, (signal, "unit²/Hz"))
     for ax, tau in zip(axes[0], taus, strict=True):
-        bp = results[tau]
-        cols = bp.interior
-        floor = max(float(np.max(bp.power[:, cols])) * 1e-12, 1e-300)
-        for (lo, hi), p, share in zip(bp.bands, bp.power, bp.share, strict=True):
-            ax.semilogy(
-                bp.times[cols],
-                np.maximum(p[cols], floor),
-                label=f"{lo:g}-{hi:g} Hz ({100 * share:.1f} %)",
-            )
+        _draw_band_power(ax, results[tau])
         ax.set_title(f"{label}, τ = {tau:g} s", fontsize=9)
-        ax.set_xlabel("time [s]")
-        ax.legend(fontsize=7)
-        ax.grid(True, which="both", alpha=0.3)
     axes[0, 0].set_ylabel(f"band power [{unit.removesuffix('/Hz')}]")
     return fig, axes
+
+
+def _draw_band_power(ax, bp: BandPower) -> None:
+    cols = bp.interior
+    floor = max(float(np.max(bp.power[:, cols])) * 1e-12, 1e-300)
+    for (lo, hi), p, share in zip(bp.bands, bp.power, bp.share, strict=True):
+        ax.semilogy(
+            bp.times[cols],
+            np.maximum(p[cols], floor),
+            label=f"{lo:g}-{hi:g} Hz ({100 * share:.1f} %)",
+        )
+    ax.set_xlabel("time [s]")
+    ax.legend(fontsize=7)
+    ax.grid(True, which="both", alpha=0.3)
+
+
+def plot_band_power_over_time(bp: BandPower, ax=None, *, signal: str = ""):
+    """Power of each band over time [unit^2 of the signal], log scale, one panel.
+
+    Returns
+    -------
+    fig, ax
+    """
+    fig, ax = (ax.figure, ax) if ax is not None else plt.subplots(figsize=(6, 3.5))
+    _draw_band_power(ax, bp)
+    label, unit = SIGNAL_LABELS.get(signal, (signal or "signal", "unit²/Hz"))
+    ax.set_title(f"{label}: power per band", fontsize=9)
+    ax.set_ylabel(f"band power [{unit.removesuffix('/Hz')}]")
+    return fig, ax
 
 
 def plot_frequency_response(
@@ -127,21 +195,47 @@ def plot_frequency_response(
     *,
     crossings_hz: Sequence[float] = (),
     outputs: Sequence[str] = ("body_acceleration", "suspension_travel", "tire_load"),
+    axes=None,
 ):
-    """Bode-style gains of several delays on one figure, crossing frequencies marked."""
+    """Bode-style gains of several delays on one figure, crossing frequencies marked.
+
+    Parameters
+    ----------
+    responses : sequence of FrequencyResponse
+        One curve per response (a delay each).
+    crossings_hz : sequence of float
+        Frequencies [Hz] drawn as dashed lines.
+    outputs : sequence of str
+        Output names, one panel each.
+    axes : Axes or sequence of Axes, optional
+        One per output; default a new figure.
+
+    Returns
+    -------
+    fig, axes : Figure and ndarray of Axes, shape (len(outputs), 1)
+    """
     units = {
         "body_acceleration": "(m/s²)/m",
         "suspension_travel": "m/m",
         "tire_load": "N/m",
     }
-    fig, axes = plt.subplots(
-        len(outputs),
-        1,
-        figsize=(7.5, 2.4 * len(outputs) + 0.6),
-        sharex=True,
-        squeeze=False,
-        constrained_layout=True,
-    )
+    if axes is None:
+        fig, axes = plt.subplots(
+            len(outputs),
+            1,
+            figsize=(7.5, 2.4 * len(outputs) + 0.6),
+            sharex=True,
+            squeeze=False,
+            constrained_layout=True,
+        )
+    else:
+        axes = np.asarray(axes, dtype=object).reshape(-1, 1)
+        if axes.shape[0] != len(outputs):
+            raise ValueError(
+                f"give one Axes per output: {len(outputs)} outputs "
+                f"({', '.join(outputs)}), {axes.shape[0]} Axes"
+            )
+        fig = axes[0, 0].figure
     for ax, name in zip(axes[:, 0], outputs, strict=True):
         for fr in responses:
             style = "-" if fr.stable else ":"
@@ -154,7 +248,9 @@ def plot_frequency_response(
             )
         fmax = max(float(fr.frequencies_hz[-1]) for fr in responses)
         _mark_crossings(ax, crossings_hz, fmax, horizontal=False)
-        ax.set_ylabel(f"|{SIGNAL_LABELS[name][0]}| [{units[name]}]", fontsize=8)
+        ax.set_ylabel(
+            f"|{SIGNAL_LABELS.get(name, (name,))[0]}| [{units.get(name, '-')}]", fontsize=8
+        )
         ax.grid(True, which="both", alpha=0.3)
     axes[0, 0].legend(fontsize=7)
     axes[-1, 0].set_xlabel("frequency [Hz]")

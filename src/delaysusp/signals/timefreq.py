@@ -81,6 +81,18 @@ class Spectrogram:
             f"(delta_t {self.delta_t:.4g} s), signal energy {self.signal_energy:.4g})"
         )
 
+    def plot(self, ax=None, **kwargs):
+        """PSD [dB] over time and frequency; returns the matplotlib Figure.
+
+        :func:`delaysusp.plotting.timefreq.plot_spectrogram` (imported here: the
+        signals layer loads matplotlib only when a figure is wanted); ``ax`` an
+        Axes to draw on, ``kwargs`` its options (``signal``, ``fmax``,
+        ``dynamic_range_db``, ``crossings_hz``).
+        """
+        from ..plotting.timefreq import plot_spectrogram
+
+        return plot_spectrogram(self, ax, **kwargs)[0]
+
     @property
     def psd(self) -> np.ndarray:
         """Power spectral density [unit^2/Hz] per cell: energy / (delta_t delta_f)."""
@@ -138,6 +150,17 @@ class BandPower:
         if len(shares) > 4:
             shares = [*shares[:3], f"... ({len(shares)} bands)"]
         return f"BandPower({', '.join(shares)}; {self.times.size} slices)"
+
+    def plot(self, ax=None, **kwargs):
+        """Power of each band over time, log scale; returns the matplotlib Figure.
+
+        :func:`delaysusp.plotting.timefreq.plot_band_power_over_time` (imported
+        here: the signals layer loads matplotlib only when a figure is wanted);
+        ``kwargs`` its options (``signal``).
+        """
+        from ..plotting.timefreq import plot_band_power_over_time
+
+        return plot_band_power_over_time(self, ax, **kwargs)[0]
 
     def to_dict(self) -> dict:
         return {
