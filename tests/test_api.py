@@ -478,12 +478,17 @@ CORE_MODULES = [
 FORBIDDEN = ("matplotlib", "tqdm", "delaysusp.cli", "delaysusp.plotting", "delaysusp.report")
 
 
-def _modules_after_import(module: str) -> list[str]:
-    code = f"import sys, {module}; print('\\n'.join(sorted(sys.modules)))"
+def _modules_after_import(*modules: str) -> list[str]:
+    """``sys.modules`` of a fresh interpreter after importing ``modules``."""
+    code = f"import sys, {', '.join(modules)}; print('\\n'.join(sorted(sys.modules)))"
     out = subprocess.run(
         [sys.executable, "-c", code], capture_output=True, text=True, check=True, env=_env()
     ).stdout
     return out.split()
+
+
+def _forbidden(loaded: list[str]) -> list[str]:
+    return [m for m in loaded if any(m == f or m.startswith(f + ".") for f in FORBIDDEN)]
 
 
 def _env():
@@ -495,17 +500,16 @@ def _env():
     return env
 
 
-@pytest.mark.parametrize("module", CORE_MODULES)
-def test_core_module_imports_no_plotting_progress_or_cli(module):
-    loaded = _modules_after_import(module)
-    assert module in loaded  # the import did happen
-    bad = [m for m in loaded if any(m == f or m.startswith(f + ".") for f in FORBIDDEN)]
-    assert not bad, f"{module} imports {bad}"
+def test_core_modules_import_no_plotting_progress_or_cli():
+    loaded = _modules_after_import(*CORE_MODULES)  # one interpreter for all (fast path)
+    assert set(CORE_MODULES) <= set(loaded)  # the imports did happen
+    if _forbidden(loaded):  # name the culprits, one fresh interpreter each
+        culprits = {m: _forbidden(_modules_after_import(m)) for m in CORE_MODULES}
+        pytest.fail(f"core modules import { ({m: b for m, b in culprits.items() if b}) }")
 
 
 def test_the_import_check_can_fail():
-    loaded = _modules_after_import("delaysusp.plotting.chart")
-    assert "matplotlib" in loaded
+    assert "matplotlib" in _forbidden(_modules_after_import("delaysusp.plotting.chart"))
 
 
 @pytest.mark.xfail(
