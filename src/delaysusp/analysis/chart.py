@@ -30,9 +30,9 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from .._util.progress import ProgressCallback, track
-from ..model.axes import Axis
+from ..model.axes import Axis, parse_axis
 from ..model.quarter_car import QuarterCar, quarter_car_dde
-from .quasipoly import QuasiPolynomial
+from .quasipoly import QuasiPolynomial, quarter_car_coefficients
 from .roots import count_unstable_roots
 from .stability import GainInterval, analyze_delay_stability, delay_independent_gain_intervals
 
@@ -58,15 +58,9 @@ _FIELDS = (
 
 def _coefficients(params: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
     """Monic ``P`` and matching ``Q`` of eq. (16)-(17), shape (K, 5), ascending."""
-    m1, m2 = params["unsprung_mass"], params["sprung_mass"]
-    k1, k2 = params["tire_stiffness"], params["suspension_stiffness"]
-    c2, cr = params["base_damping"], params["adjustable_damping"]
-    lead = m1 * m2
-    S = m2 * k1 + m2 * k2 + m1 * k2
-    zero = np.zeros_like(m1)
-    P = np.stack([k1 * k2, k1 * c2, S, (m1 + m2) * c2, lead], axis=1) / lead[:, None]  # eq. (16)
-    Q = np.stack([zero, k1 * cr, zero, (m1 + m2) * cr, zero], axis=1) / lead[:, None]  # eq. (17)
-    return P, Q
+    P, Q = quarter_car_coefficients(**params)
+    lead = P[:, -1:]  # m1 m2
+    return P / lead, Q / lead
 
 
 def _polymul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -117,6 +111,12 @@ class BatchedCrossings:
     theta: np.ndarray
     direction: np.ndarray
     delicate: np.ndarray
+
+    def __repr__(self) -> str:
+        return (
+            f"BatchedCrossings({self.n0.size} quasi-polynomials, up to {self.omega.shape[1]} "
+            f"crossings each, {int(np.sum(self.delicate))} delicate)"
+        )
 
     @property
     def delay_independent(self) -> np.ndarray:
@@ -311,6 +311,33 @@ class StabilityChart:
     spot_checks: list[SpotCheck] = field(default_factory=list)
     seconds: float = 0.0
 
+    def __repr__(self) -> str:
+        counts = self.unstable_roots
+        parts = [
+            f"{self.x.name} {self.x.count} x {self.y.name} {self.y.count}"
+            + ("" if self.tau is None else f" at tau={self.tau:g} s"),
+            f"{int(np.sum(counts == 0))}/{counts.size} cells stable",
+        ]
+        if counts.max() > 0:
+            parts.append(f"at most {int(counts.max())} roots with Re s > 0")
+        if self.fallback_cells:
+            parts.append(f"{self.fallback_cells} exact-fallback cells")
+        if self.spot_checks:
+            agree = sum(c.agree for c in self.spot_checks)
+            parts.append(f"spot checks {agree}/{len(self.spot_checks)} agree")
+        return f"StabilityChart({', '.join(parts)})"
+
+    def plot(self, ax=None, **kwargs):
+        """Draw the chart; returns the matplotlib Figure.
+
+        :func:`delaysusp.plotting.chart.plot_stability_chart` (imported here: the
+        analysis layer loads matplotlib only when a figure is wanted); ``ax`` an
+        Axes to draw on, ``kwargs`` its options (``curves``).
+        """
+        from ..plotting.chart import plot_stability_chart
+
+        return plot_stability_chart(self, ax, **kwargs)[0]
+
     @property
     def stable(self) -> np.ndarray:
         """Cells with no root in the closed right half plane ... strictly: count 0."""
@@ -396,10 +423,21 @@ def _exact_counts(car_k: QuarterCar, taus: np.ndarray) -> np.ndarray:
         return np.array([count_unstable_roots(dde, float(t)) for t in taus])
 
 
+def _as_axis(axis: Axis | str, which: str) -> Axis:
+    if isinstance(axis, Axis):
+        return axis
+    if isinstance(axis, str):
+        return parse_axis(axis)
+    raise TypeError(
+        f"{which} must be an Axis or a string NAME:START:STOP:COUNT "
+        f"(e.g. 'cr:500:3000:251'), got {axis!r}"
+    )
+
+
 def stability_chart(
-    x: Axis,
-    y: Axis,
-    car: QuarterCar,
+    x: Axis | str,
+    y: Axis | str,
+    car: QuarterCar | None = None,
     *,
     tau: float | None = None,
     spot_checks: int = 8,
@@ -411,10 +449,14 @@ def stability_chart(
 
     Parameters
     ----------
-    x, y : Axis
-        Axes (:func:`~delaysusp.model.axes.parse_axis`); at most one is ``tau``.
-    car : QuarterCar
-        Values of the parameters not on an axis [SI].
+    x, y : Axis or str
+        Axes, as :class:`~delaysusp.model.axes.Axis` or as the strings
+        :func:`~delaysusp.model.axes.parse_axis` reads (``"cr:500:3000:251"``,
+        ``"tau:0:0.3:301"``); at most one is ``tau``.
+    car : QuarterCar, optional
+        Values of the parameters not on an axis [SI]; default the paper's car
+        :meth:`QuarterCar.paper() <delaysusp.model.quarter_car.QuarterCar.paper>`
+        (``c_r = 800`` N*s/m).
     tau : float, optional
         Fixed delay [s], required when neither axis is ``tau``.
     spot_checks : int
@@ -431,6 +473,8 @@ def stability_chart(
     import time
 
     t0 = time.perf_counter()
+    x, y = _as_axis(x, "x"), _as_axis(y, "y")
+    car = QuarterCar.paper() if car is None else car
     if x.parameter == y.parameter:
         raise ValueError(f"both axes are {x.parameter}; choose two different parameters")
     if x.is_delay or y.is_delay:

@@ -52,6 +52,35 @@ class FrequencyResponse:
     responses: dict[str, np.ndarray]
     stable: bool
 
+    def __repr__(self) -> str:
+        f = self.frequencies_hz
+        span = f"{f.size} frequencies {f.min():g}..{f.max():g} Hz" if f.size else "no frequency"
+        verdict = "stable" if self.stable else "unstable: not a steady state"
+        return (
+            f"FrequencyResponse(tau={self.tau:g} s, {span}, "
+            f"outputs {', '.join(self.responses)}; {verdict})"
+        )
+
+    def plot(self, ax=None, *, outputs=None, **kwargs):
+        """Gain of each output vs frequency, log-log; returns the matplotlib Figure.
+
+        :func:`delaysusp.plotting.timefreq.plot_frequency_response` (imported here:
+        the analysis layer loads matplotlib only when a figure is wanted).
+
+        Parameters
+        ----------
+        ax : Axes or sequence of Axes, optional
+            One per output; default a new figure.
+        outputs : sequence of str, optional
+            Output names to draw; default all of :attr:`responses`.
+        **kwargs
+            Options of the plotting function (``crossings_hz``).
+        """
+        from ..plotting.timefreq import plot_frequency_response
+
+        names = tuple(self.responses) if outputs is None else tuple(outputs)
+        return plot_frequency_response([self], outputs=names, axes=ax, **kwargs)[0]
+
     def gain(self, name: str) -> np.ndarray:
         """``|H|`` of one output."""
         return np.abs(self.responses[name])
@@ -132,7 +161,7 @@ def iso8608_weighted_rms(car: QuarterCar, tau: float, road, *, points: int = 20_
     tau : float
         Delay [s].
     road : ISO8608Road
-        Road class and speed (its ``psd(n)`` and ``speed`` are used).
+        Road class and speed (its ``psd(n)`` and ``speed_m_s`` [m/s] are used).
     points : int
         Frequency nodes.
     """

@@ -28,9 +28,14 @@ __all__ = [
     "band_power",
     "parse_bands",
     "default_bands",
+    "MIN_SAMPLING_RATE",
 ]
 
 Method = Literal["stft", "cwt"]
+
+#: Smallest sampling rate [Hz] accepted: below 1 Hz the argument is almost surely a
+#: time step [s] passed where the rate belongs (vehicle signals live at 0.5-100 Hz).
+MIN_SAMPLING_RATE = 1.0
 
 
 @dataclass(frozen=True, eq=False)
@@ -66,6 +71,27 @@ class Spectrogram:
     #: Slices whose window lies wholly inside the record (``slice``); edge slices see
     #: the record's abrupt start or end as a broadband step, so figures skip them.
     interior: slice = field(default_factory=lambda: slice(None))
+
+    def __repr__(self) -> str:
+        f, t = self.frequencies, self.times
+        method = self.method + (f" {self.window}" if self.window else "")
+        return (
+            f"Spectrogram({method}, {f.size} bins {f.min():g}..{f.max():g} Hz "
+            f"(delta_f {self.delta_f:.4g} Hz), {t.size} slices {t.min():.4g}..{t.max():.4g} s "
+            f"(delta_t {self.delta_t:.4g} s), signal energy {self.signal_energy:.4g})"
+        )
+
+    def plot(self, ax=None, **kwargs):
+        """PSD [dB] over time and frequency; returns the matplotlib Figure.
+
+        :func:`delaysusp.plotting.timefreq.plot_spectrogram` (imported here: the
+        signals layer loads matplotlib only when a figure is wanted); ``ax`` an
+        Axes to draw on, ``kwargs`` its options (``signal``, ``fmax``,
+        ``dynamic_range_db``, ``crossings_hz``).
+        """
+        from ..plotting.timefreq import plot_spectrogram
+
+        return plot_spectrogram(self, ax, **kwargs)[0]
 
     @property
     def psd(self) -> np.ndarray:
@@ -116,6 +142,26 @@ class BandPower:
     #: Slices wholly inside the record (see :attr:`Spectrogram.interior`).
     interior: slice = field(default_factory=lambda: slice(None))
 
+    def __repr__(self) -> str:
+        shares = [
+            f"{lo:g}-{hi:g} Hz {100 * s:.1f} %"
+            for (lo, hi), s in zip(self.bands, self.share, strict=True)
+        ]
+        if len(shares) > 4:
+            shares = [*shares[:3], f"... ({len(shares)} bands)"]
+        return f"BandPower({', '.join(shares)}; {self.times.size} slices)"
+
+    def plot(self, ax=None, **kwargs):
+        """Power of each band over time, log scale; returns the matplotlib Figure.
+
+        :func:`delaysusp.plotting.timefreq.plot_band_power_over_time` (imported
+        here: the signals layer loads matplotlib only when a figure is wanted);
+        ``kwargs`` its options (``signal``).
+        """
+        from ..plotting.timefreq import plot_band_power_over_time
+
+        return plot_band_power_over_time(self, ax, **kwargs)[0]
+
     def to_dict(self) -> dict:
         return {
             "bands": [
@@ -134,6 +180,11 @@ def _check_signal(x, fs: float) -> np.ndarray:
         raise ValueError("signal contains non-finite values (a diverged simulation?)")
     if not (math.isfinite(fs) and fs > 0):
         raise ValueError(f"sampling rate must be > 0 [Hz], got {fs!r}")
+    if fs < MIN_SAMPLING_RATE:
+        raise ValueError(
+            f"fs is the sampling rate [Hz]; got {fs:g}, did you pass a time step in s? "
+            f"use fs = 1/{fs:g}"
+        )
     return x
 
 
@@ -164,7 +215,7 @@ def spectrogram(
     x : array_like
         Signal samples [unit].
     fs : float
-        Sampling rate [Hz].
+        Sampling rate [Hz], >= 1 (``fs = 1 / dt``: the rate, not the time step).
     segment_length : int, optional
         Window length [samples]; default :func:`default_segment_length`.
     hop : int, optional
