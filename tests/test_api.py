@@ -512,10 +512,6 @@ def test_the_import_check_can_fail():
     assert "matplotlib" in _forbidden(_modules_after_import("delaysusp.plotting.chart"))
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="plotting/__init__.py still calls matplotlib.use('Agg') (issue 10 item 4)",
-)
 def test_plot_keeps_the_users_matplotlib_backend():
     code = (
         "import matplotlib; matplotlib.use('svg')\n"

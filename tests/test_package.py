@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -35,3 +36,30 @@ def test_import_is_lazy():
     code = "import sys, delaysusp; print(sorted(m for m in ('numpy', 'scipy', 'numba') if m in sys.modules))"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
+
+
+def _readme_blocks(section: str) -> list[tuple[str, str]]:
+    """``(language, text)`` of the fenced blocks in README section ``## section``."""
+    text = README.read_text(encoding="utf-8")
+    start = text.index(f"## {section}\n")
+    end = text.find("\n## ", start + 1)
+    body = text[start : end if end > 0 else None]
+    return re.findall(r"```(\w+)\n(.*?)```", body, flags=re.S)
+
+
+def test_readme_python_use_runs_and_prints_what_it_shows(capsys):
+    """The README's "Python use" example is code: it runs, and prints exactly its output block."""
+    import matplotlib
+
+    matplotlib.use("Agg")  # the example draws a figure; tests have no display
+    blocks = _readme_blocks("Python use")
+    code = next(t for lang, t in blocks if lang == "python")
+    shown = next(t for lang, t in blocks if lang == "text")
+    assert len(code.strip().splitlines()) <= 12
+    namespace: dict = {}
+    exec(compile(code, "README.md (Python use)", "exec"), namespace)  # noqa: S102
+    assert capsys.readouterr().out == shown
+    fig = namespace["fig"]
+    assert len(fig.axes) == 3  # body acceleration, travel, tire load
+    # the printed critical delay is the paper's (0.025 s rounded; ours 0.025670 s, eq. 30)
+    assert namespace["stability"].critical_delay == pytest.approx(0.025670, abs=5e-7)
