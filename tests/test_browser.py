@@ -37,7 +37,12 @@ MISSING = _missing()
 SKIP_REASON = f"BROWSER TEST SKIPPED: {MISSING} (apt-get install -y chromium chromium-driver)"
 if MISSING is not None:
     warnings.warn(SKIP_REASON, stacklevel=1)
-pytestmark = pytest.mark.skipif(MISSING is not None, reason=SKIP_REASON)
+pytestmark = [
+    pytest.mark.skipif(MISSING is not None, reason=SKIP_REASON),
+    # one worker runs every test of the paper study, so it is computed once (conftest.py)
+    pytest.mark.xdist_group("paper_study"),
+    pytest.mark.slow,  # drives a real browser over a reproduced report
+]
 
 
 @pytest.fixture(scope="module")

@@ -58,6 +58,7 @@ cars = quarter_cars()
 
 @settings(max_examples=6, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(car=cars)
+@pytest.mark.slow
 def test_stiffness_tau_chart_vs_spectral_method(car):
     x, y = parse_axis("k2:10000:60000:6"), parse_axis("tau:0.002:0.4:5")
     chart = stability_chart(x, y, car, spot_checks=0)

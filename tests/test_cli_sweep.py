@@ -22,6 +22,7 @@ def _rows(path: Path) -> list[str]:
     return path.read_text().splitlines()
 
 
+@pytest.mark.slow
 def test_sweep_killed_then_resumed_equals_uninterrupted(tmp_path, capsys):
     killed = tmp_path / "killed.csv"
     env = {**os.environ, "PYTHONPATH": SRC}
@@ -120,10 +121,11 @@ def test_control_compare_and_chart(tmp_path, capsys):
     assert "delay-independent gains: [0, 902.5" in capsys.readouterr().out
 
 
+@pytest.mark.slow
 def test_design_command_with_figure(tmp_path, capsys):
     png = tmp_path / "pareto.png"
     argv = ["design", "--law", "skyhook", "--tau", "0.02", "--road", "iso8608", "--duration",
-            "3", "--grid", "5", "--plot", str(png)]  # fmt: skip
+            "2", "--grid", "3", "--plot", str(png), "--quiet"]  # fmt: skip
     assert main(argv) == 0
     text = capsys.readouterr().out
     assert "recommended" in text and "improvement over the paper setting" in text

@@ -20,6 +20,7 @@ CAR = PAPER_TABLE2
 ROAD = ISO8608Road("C", 50 * KMH, 0)
 
 
+@pytest.mark.slow
 def test_design_beats_the_paper_setting_under_the_same_limits():
     res = design(CAR, Skyhook(), 0.02, ROAD, 4.0, grid=9)
     assert res.best is not None
@@ -41,6 +42,7 @@ def test_design_beats_the_paper_setting_under_the_same_limits():
     assert d["best"]["law"]["law"] == "skyhook" and math.isfinite(d["improvement_over_paper"])
 
 
+@pytest.mark.slow
 def test_best_constant_beats_a_brute_force_scan():
     """The optimiser's best constant c_r is no worse than any feasible c_r of an independent scan."""
     res = design(CAR, ConstantDamping(cr=800.0, semiactive=True), 0.02, ROAD, 3.0, grid=7)

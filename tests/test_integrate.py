@@ -101,7 +101,9 @@ def test_compiled_equals_reference_path(cr, tau, dt):
     np.testing.assert_allclose(a.peak, b.peak, rtol=1e-11)
 
 
-@pytest.mark.parametrize(("tau", "dt"), [(0.0253, 1e-3), (0.0004, 1e-3), (0.0, 1e-3)])
+@pytest.mark.parametrize(
+    ("tau", "dt"), [(0.0253, 1e-3), pytest.param(0.0004, 1e-3, marks=pytest.mark.slow), (0.0, 1e-3)]
+)
 def test_agrees_with_method_of_steps(tau, dt):
     """Steps not dividing tau, tau < step and tau = 0 against solve_ivp (DOP853, rtol 1e-12)."""
     dde = quarter_car_dde(PAPER_TABLE2.with_adjustable_damping(1300.0))

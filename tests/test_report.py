@@ -22,6 +22,9 @@ from delaysusp.studies.paper import (
     paper_claims,
 )
 
+# one worker runs every test of the paper study, so it is computed once (conftest.py)
+pytestmark = pytest.mark.xdist_group("paper_study")
+
 #: Verbatim excerpt of the paper's text holding Tables 3 and 4 (source named in its header).
 PAPER_EXCERPT = Path(__file__).parent / "data" / "paper" / "tables-3-4.txt"
 
@@ -196,6 +199,7 @@ def test_numbers_appear_in_html_and_markdown(reproduced):
         assert (out / src).is_file()
 
 
+@pytest.mark.slow
 def test_reasons_and_claims(tmp_path, study):
     rows = compare_with_paper(study)
     crit = next(r for r in rows if r.quantity.startswith("critical delay"))

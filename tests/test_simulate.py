@@ -24,7 +24,9 @@ def _reference(cr, tau, T, road):
     return method_of_steps(dde, tau, road.displacement, T, breakpoints=road.breakpoints(T))
 
 
-@pytest.mark.parametrize(("cr", "tau", "T"), [*PAPER_CASES, (1300.0, 0.026, 20.0)])
+@pytest.mark.parametrize(
+    ("cr", "tau", "T"), [*PAPER_CASES, pytest.param(1300.0, 0.026, 20.0, marks=pytest.mark.slow)]
+)
 def test_default_step_matches_method_of_steps(cr, tau, T):
     """RMS with the automatic step within 1e-4 of solve_ivp (DOP853, rtol 1e-12)."""
     road = SpeedBump()
