@@ -71,7 +71,11 @@ def _band(demand, c_min, c_max, v):
 
 @njit(cache=True, nogil=True, inline="always")
 def force(law, params, x, xd):
-    """Delayed actuator force ``F`` [N or model units] of law ``law`` (see module doc)."""
+    """Delayed actuator force ``F`` [N or model units] of law ``law`` (see module doc).
+
+    Deliberate pair: ``_RefSystem.force`` in :mod:`delaysusp.simulation.integrate`
+    implements the same laws independently in numpy; the tests hold them equal.
+    """
     n = x.shape[0]
     if law == ForceLawKind.CLIPPED_LINEAR:
         f = 0.0
@@ -88,17 +92,9 @@ def force(law, params, x, xd):
         for j in range(n):
             demand += params[2 + j] * xd[j]
             v += params[2 + n + j] * xd[j]
-        lo = params[0] * v
-        hi = params[1] * v
-        if demand * v <= 0.0:
-            return lo
-        if lo > hi:
-            lo, hi = hi, lo
-        if demand < lo:
-            return lo
-        if demand > hi:
-            return hi
-        return demand
+        if demand * v <= 0.0:  # wrong sign (or v = 0): the lower band edge
+            return params[0] * v
+        return _band(demand, params[0], params[1], v)
     if law == ForceLawKind.PASSIVE:
         demand = 0.0
         v = 0.0

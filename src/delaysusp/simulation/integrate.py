@@ -392,6 +392,7 @@ class _RefSystem:
     extra: dict = field(default_factory=dict)
 
     def force(self, x, xd) -> float:
+        # deliberate pair of _kernel.force, written independently (the tests compare them)
         n = x.size
         pr = self.params
         if self.law == ForceLawKind.CLIPPED_LINEAR:
