@@ -63,3 +63,26 @@ def test_readme_python_use_runs_and_prints_what_it_shows(capsys):
     assert len(fig.axes) == 3  # body acceleration, travel, tire load
     # the printed critical delay is the paper's (0.025 s rounded; ours 0.025670 s, eq. 30)
     assert namespace["stability"].critical_delay == pytest.approx(0.025670, abs=5e-7)
+
+
+def test_study_results_have_short_reprs():
+    """Issue 10: a notebook shows one line per result, not arrays."""
+    car = ds.QuarterCar.paper()
+    batch = ds.simulate_batch(car, [0.0, 0.01], ds.SpeedBump(), 1.0)
+    law = ds.law_stability(car, ds.Skyhook(2000.0, semiactive=False), 0.3)
+    spec = ds.SweepSpec(
+        ds.parse_axis("cr:500:900:2", control=True),
+        ds.parse_axis("tau:0:0.01:2"),
+        car,
+        ds.ConstantDamping(),
+        ds.SpeedBump(),
+        1.0,
+    )
+    sweep = ds.run_sweep(spec)
+    for obj, words in [
+        (batch, "2 runs"),
+        (law, f"critical delay {law.analysis.critical_delay:.6f} s"),
+        (sweep, "4 points, 4 computed, 0 reused, complete"),
+    ]:
+        text = repr(obj)
+        assert words in text and "\n" not in text and len(text) < 160, text

@@ -53,6 +53,13 @@ class LawStability:
     delay_independent_gain: list[GainInterval]
     quasi_polynomial: QuasiPolynomial
 
+    def __repr__(self) -> str:
+        crit = self.analysis.critical_delay
+        return (
+            f"LawStability({self.law.name}, gain {self.law.gain:g} N*s/m, critical delay "
+            f"{'none' if crit is None else f'{crit:.6f} s'})"
+        )
+
     def to_dict(self) -> dict:
         out = {"law": self.law.to_dict()}
         out.update(self.analysis.to_dict())
@@ -107,6 +114,12 @@ class LawStabilityChart:
     unstable_roots: np.ndarray
     critical_delay: np.ndarray
     delay_independent_gain: list[GainInterval]
+
+    def __repr__(self) -> str:
+        return (
+            f"LawStabilityChart({self.law.name}: {self.gains.size} gains x {self.taus.size} "
+            f"delays, {int(self.stable.sum())} stable cells)"
+        )
 
     @property
     def stable(self) -> np.ndarray:

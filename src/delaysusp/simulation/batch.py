@@ -59,6 +59,12 @@ class BatchResult:
     duration: float
     results: list[SimulationResult] | None = field(default=None, repr=False)
 
+    def __repr__(self) -> str:
+        return (
+            f"BatchResult({len(self)} runs, tau {self.tau.min():g}..{self.tau.max():g} s, "
+            f"{self.duration:g} s, {int(self.diverged.sum())} diverged)"
+        )
+
     def __len__(self) -> int:
         return self.tau.size
 

@@ -55,6 +55,12 @@ class DelayStudy:
         "narrows the stability margin"
     )
 
+    def __repr__(self) -> str:
+        return (
+            f"DelayStudy({self.law.name}, {self.taus.size} delays, best tau {self.best_tau:g} s, "
+            f"{self.improvement_over_zero_delay:.1%} over tau = {self.taus[0]:g} s)"
+        )
+
     def to_dict(self) -> dict:
         return {
             "law": self.law.to_dict(),

@@ -239,6 +239,13 @@ class DesignResult:
     tau: float
     notes: list[str] = field(default_factory=list)
 
+    def __repr__(self) -> str:
+        best = "none feasible" if self.best is None else self.best.law.formula()
+        return (
+            f"DesignResult(tau={self.tau:g} s, best {best}, "
+            f"improvement over the paper {self.improvement_over_paper:.1%})"
+        )
+
     @property
     def improvement_over_paper(self) -> float:
         """Relative reduction of ``a_w`` against the paper's setting (0.1 = 10 % better)."""

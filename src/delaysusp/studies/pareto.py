@@ -46,6 +46,12 @@ class ParetoFront:
     paper: Evaluation
     tau: float
 
+    def __repr__(self) -> str:
+        return (
+            f"ParetoFront(tau={self.tau:g} s, {len(self.front)} non-dominated of "
+            f"{len(self.semiactive) + len(self.ideal)} settings)"
+        )
+
     def to_dict(self) -> dict:
         def rows(evs):
             return [

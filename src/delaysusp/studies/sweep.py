@@ -276,6 +276,14 @@ class SweepResult:
     path: str | None = None
     notes: list[str] = field(default_factory=list)
 
+    def __repr__(self) -> str:
+        spec = self.spec
+        return (
+            f"SweepResult({spec.x.name} x {spec.y.name}: {spec.size} points, "
+            f"{self.computed} computed, {self.reused} reused, "
+            f"{'complete' if self.complete else 'incomplete'})"
+        )
+
     @property
     def complete(self) -> bool:
         """Every point has a value."""

@@ -83,6 +83,9 @@ class TimeFrequencyResult:
     crossings_hz: list[float]
     items: list[TimeFrequencyItem]
 
+    def __repr__(self) -> str:
+        return f"TimeFrequencyResult({len(self.items)} spectra)"
+
     def spectrogram_grid(self) -> dict[tuple[str, float], Spectrogram]:
         """``{(signal, tau): Spectrogram}`` for :func:`~delaysusp.plotting.timefreq.plot_spectrograms`."""
         return {(it.signal, it.tau): it.spectrogram for it in self.items}
