@@ -12,15 +12,10 @@ from numpy.testing import assert_allclose
 from scipy.special import lambertw
 
 from delaysusp import PAPER_TABLE2, LinearDDE, quarter_car_dde
+from delaysusp.analysis.collocation import backward_error, collocation_matrix
 from delaysusp.analysis.locus import root_locus
 from delaysusp.analysis.quasipoly import quarter_car_quasi_polynomial
-from delaysusp.analysis.roots import (
-    backward_error,
-    characteristic_roots,
-    collocation_matrix,
-    count_unstable_roots,
-    rhp_radius,
-)
+from delaysusp.analysis.roots import characteristic_roots, count_unstable_roots, rhp_radius
 from delaysusp.analysis.stability import quarter_car_stability
 
 from ._strategies import quarter_cars

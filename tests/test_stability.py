@@ -7,13 +7,12 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from delaysusp.analysis.quasipoly import QuasiPolynomial, quasi_polynomial_from_dde
-from delaysusp.analysis.stability import (
-    analyze_delay_stability,
+from delaysusp.analysis.gain_intervals import (
     delay_independent_gain_intervals,
-    quarter_car_stability,
     zero_delay_stable_gains,
 )
+from delaysusp.analysis.quasipoly import QuasiPolynomial, quasi_polynomial_from_dde
+from delaysusp.analysis.stability import analyze_delay_stability, quarter_car_stability
 from delaysusp.model.quarter_car import PAPER_TABLE2, QuarterCar, quarter_car_dde
 
 from ._independent import rhp_zero_count

@@ -22,13 +22,9 @@ import numpy as np
 
 from ..model.control_laws import ControlLaw
 from ..model.quarter_car import QuarterCar
+from .gain_intervals import GainInterval, delay_independent_gain_intervals
 from .quasipoly import QuasiPolynomial, quasi_polynomial_from_dde
-from .stability import (
-    GainInterval,
-    StabilityAnalysis,
-    analyze_delay_stability,
-    delay_independent_gain_intervals,
-)
+from .stability import StabilityAnalysis, analyze_delay_stability
 
 __all__ = ["LawStability", "law_stability", "LawStabilityChart", "law_stability_chart"]
 

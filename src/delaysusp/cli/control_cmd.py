@@ -124,7 +124,7 @@ def _print_stability(args, road, rows: list[dict]) -> None:
         if st is None:
             print(f"  {law['law']:<13}  {gain:<7g}  (switching law: no linear analysis)")
             continue
-        from ..analysis.stability import GainInterval
+        from ..analysis.gain_intervals import GainInterval
 
         ivs = [GainInterval(**d) for d in st["delay_independent_gain_detail"]]
         crit = st["critical_delay"]
