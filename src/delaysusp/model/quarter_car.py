@@ -26,6 +26,7 @@ import numpy as np
 
 from .dde import LinearDDE
 from .outputs import OUTPUT_NAMES, STATE_NAMES
+from .parameters import CAR_PARAMETERS
 
 __all__ = [
     "QuarterCar",
@@ -34,8 +35,8 @@ __all__ = [
 ]
 
 
-_POSITIVE = ("sprung_mass", "unsprung_mass", "suspension_stiffness", "tire_stiffness")
-_NONNEGATIVE = ("base_damping", "adjustable_damping")
+#: Field name -> its entry of the parameter table (allowed range, unit, symbol).
+_RANGES = {p.name: p for p in CAR_PARAMETERS}
 #: Table 2 of [1]_ [SI], without c_r (the paper varies it: 800 and 1300 N*s/m).
 _TABLE2 = {
     "sprung_mass": 350.0,
@@ -96,10 +97,9 @@ class QuarterCar:
             value = float(value)
             if not math.isfinite(value):
                 raise ValueError(f"{f.name} must be finite, got {value!r}")
-            if f.name in _POSITIVE and value <= 0:
-                raise ValueError(f"{f.name} must be > 0, got {value!r}")
-            if f.name in _NONNEGATIVE and value < 0:
-                raise ValueError(f"{f.name} must be >= 0, got {value!r}")
+            parameter = _RANGES[f.name]
+            if not parameter.admits(value):
+                raise ValueError(f"{f.name} must be {parameter.bound}, got {value!r}")
             object.__setattr__(self, f.name, value)
 
     @classmethod
