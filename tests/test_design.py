@@ -86,3 +86,9 @@ def test_comfort_vs_delay_reports_a_stable_best_delay():
     e0 = evaluate(CAR, ConstantDamping(cr=1300.0), 0.0, SpeedBump(), 3.0)
     assert st.improvement_over_zero_delay == pytest.approx(1 - e.comfort / e0.comfort, rel=1e-9)
     assert "rarely a design choice" in st.caveat
+
+
+def test_design_grid_is_bounded():
+    """Issue 11: the gain grid is the design's cost; an unbounded one is refused up front."""
+    with pytest.raises(ValueError, match=r"grid must be an integer in \[3, 201\]"):
+        design(CAR, Skyhook(), 0.02, ROAD, 1.0, grid=100_000)

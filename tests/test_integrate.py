@@ -209,3 +209,13 @@ def test_invalid_arguments():
         integrate_dde(dde, 0.1, None, 1.0, 1e-3, method="fast")
     with pytest.raises(ValueError):
         ForceLaw("magic", [0, 1], [1.0])
+
+
+def test_runs_beyond_the_memory_bound_are_refused_before_allocating():
+    """Issue 11: a huge step count is a one-line error that says how to stay within it."""
+    from delaysusp.simulation.integrate import MAX_STEPS
+
+    dde = quarter_car_dde(PAPER_TABLE2)
+    with pytest.raises(ValueError, match=r"too many \(at most 5e\+06.*at most 0\.5 s at this step"):
+        integrate_dde(dde, 0.01, None, 10.0, 1e-7)
+    assert MAX_STEPS * 1e-7 == pytest.approx(0.5)

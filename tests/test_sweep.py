@@ -121,3 +121,19 @@ def test_dask_local_cluster_matches_local_run():
     for c in INDEX_COLUMNS:
         np.testing.assert_array_equal(remote.values[c], local.values[c])
     assert remote.complete and remote.executor == "dask"
+
+
+def test_a_sweep_too_large_to_finish_is_refused_before_any_work():
+    """Issue 11: 1e10 points used to fill 20 GB before writing a row."""
+    from delaysusp.studies.sweep import MAX_SWEEP_POINTS
+
+    with pytest.raises(ValueError, match=r"1e\+10 points; at most 1e\+06"):
+        SweepSpec(
+            parse_axis("cr:1:2:100000", control=True),
+            parse_axis("tau:0:1:100000"),
+            PAPER_TABLE2,
+            ConstantDamping(),
+            SpeedBump(),
+            1.0,
+        )
+    assert MAX_SWEEP_POINTS == 1_000_000

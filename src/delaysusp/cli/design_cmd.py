@@ -15,8 +15,9 @@ from ..studies.design import (
     design,
 )
 from ..studies.pareto import pareto_front
-from .common import CliError, check_writable, number, print_json, write_figure
+from .common import CliError, check_writable, number, print_json, with_flags, write_figure
 from .options import (
+    SIMULATION_FLAGS,
     add_duration_option,
     add_law_options,
     add_model_options,
@@ -101,6 +102,16 @@ def _line(label, e) -> str:
     )
 
 
+#: Library parameters of the design -> the flags that set them.
+DESIGN_FLAGS = {
+    **SIMULATION_FLAGS,
+    "grid": "--grid",
+    "gain_range": "--gain-min/--gain-max",
+    "max_travel": "--max-travel",
+    "max_tire_load_ratio": "--max-tire-load-ratio",
+}
+
+
 def run(args: argparse.Namespace) -> int:
     check_writable(args.plot, figure=True)  # before a minute of simulations, not after
     car = model_from_args(args)
@@ -146,7 +157,7 @@ def run(args: argparse.Namespace) -> int:
             "no limits; give --max-travel and --max-tire-load-ratio"
         ) from None
     except ValueError as exc:
-        raise CliError(str(exc)) from None
+        raise with_flags(exc, DESIGN_FLAGS) from None
     if args.plot:
         from ..plotting.design import plot_design
 

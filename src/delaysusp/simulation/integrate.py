@@ -70,8 +70,10 @@ __all__ = [
 DEFAULT_STATE_BOUND = 1.0e3
 #: Largest allowed ``state_bound``: squares of outputs stay far from overflow.
 MAX_STATE_BOUND = 1.0e100
-#: Largest number of uniform steps of one run (memory: ~100 bytes a step with series).
-MAX_STEPS = 50_000_000
+#: Largest number of uniform steps of one run: the node grid alone costs ~60 bytes a step.
+MAX_STEPS = 5_000_000
+#: Largest memory one run may allocate [bytes] (states, derivatives, outputs, input samples).
+MAX_RUN_BYTES = 1_500_000_000
 #: Delay-propagated copies of each breakpoint that become step boundaries.
 PROPAGATION_LEVELS = 5
 #: RK4 phase error allowed over the whole run by :func:`default_step` [rad].
@@ -204,7 +206,8 @@ def node_grid(
     if steps > MAX_STEPS:
         raise ValueError(
             f"{steps:.3g} steps of {dt:.3g} s over {duration:g} s is too many (at most "
-            f"{MAX_STEPS:.0e}); pass a larger dt or a shorter duration"
+            f"{MAX_STEPS:.0e}, to stay in bounded memory and time); pass a larger dt or a "
+            f"shorter duration (at most {MAX_STEPS * dt:.4g} s at this step)"
         )
     h = duration / steps
     uniform = np.arange(steps + 1) * h
@@ -320,6 +323,13 @@ def integrate_dde(
         if bf.shape != (n,) or df.shape != (p,):
             raise ValueError("force law vectors do not match the system size")
     N = t.size - 1
+    # estimate before allocating: X, Fs, Fe (n each), Y (p, when stored), w samples (3 m)
+    need = 8 * (N + 1) * (3 * n + (p if store else 0) + 3 * m + 4)
+    if need > MAX_RUN_BYTES:
+        raise ValueError(
+            f"this run needs about {need / 1e9:.2g} GB ({N} steps of a {n}-state system); "
+            f"at most {MAX_RUN_BYTES / 1e9:.2g} GB: pass a larger dt or a shorter duration"
+        )
     X = np.zeros((N + 1, n))
     Fs = np.zeros((N, n))
     Fe = np.zeros((N, n))

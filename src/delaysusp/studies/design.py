@@ -272,6 +272,8 @@ class DesignResult:
 
 #: Golden-section refinements of the best grid gain.
 _REFINEMENTS = 14
+#: Largest gain grid (x 11 alphas for the hybrid law): bounded time.
+MAX_GRID = 201
 
 
 class _Ticker:
@@ -416,6 +418,8 @@ def design(
         )
     if gain_range is None:
         gain_range = default_gain_range(law)
+    if not 3 <= int(grid) <= MAX_GRID:
+        raise ValueError(f"grid must be an integer in [3, {MAX_GRID}], got {grid!r}")
     lo, hi = (float(v) for v in gain_range)
     if not (0 <= lo < hi and math.isfinite(hi)):
         raise ValueError(f"gain_range must satisfy 0 <= lo < hi < inf, got {gain_range!r}")

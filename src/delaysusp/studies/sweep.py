@@ -61,9 +61,14 @@ __all__ = [
     "run_sweep",
     "read_sweep",
     "Executor",
+    "MAX_SWEEP_POINTS",
 ]
 
 Executor = Literal["local", "dask"]
+
+#: Largest grid of one sweep: about 40 min of 5-s runs at 400 simulations/s on 2 cores,
+#: and ~0.3 GB for the finished values and the resume index.
+MAX_SWEEP_POINTS = 1_000_000
 
 
 # ---------------------------------------------------------------------------
@@ -163,6 +168,12 @@ class SweepSpec:
     state_bound: float = DEFAULT_STATE_BOUND
 
     def __post_init__(self) -> None:
+        if self.x.count * self.y.count > MAX_SWEEP_POINTS:
+            raise ValueError(
+                f"the sweep has {self.x.count} x {self.y.count} = "
+                f"{self.x.count * self.y.count:.3g} points; at most {MAX_SWEEP_POINTS:.0e} "
+                "(use fewer points per axis, or split the grid into several sweeps)"
+            )
         if self.x.parameter == self.y.parameter:
             raise ValueError(f"both axes are {self.x.parameter}; choose two different parameters")
         if self.x.name == self.y.name:
