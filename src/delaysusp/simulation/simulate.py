@@ -1,4 +1,4 @@
-"""Time-domain simulation of the delayed quarter car over a road, and batches of them.
+"""Time-domain simulation of the delayed quarter car over a road: one case.
 
 :func:`simulate` is the one entry for a case: it integrates eq. (1) of [1]_
 (:func:`~delaysusp.model.control_laws.closed_loop` and
@@ -7,7 +7,8 @@ delayed damper or a control law of :mod:`delaysusp.model.control_laws` in its
 place, over a road from :mod:`delaysusp.model.roads`, and returns the section-4
 performance indices (RMS and peak of body acceleration, suspension travel and
 dynamic tire load), the ISO 2631-1 W_k comfort and the series. Sweeps, the
-control comparison, design and the CLI all call it. Many cases at once: :func:`delaysusp.simulation.batch.simulate_batch`.
+control comparison, design and the CLI all call it; many cases at once:
+:func:`delaysusp.simulation.batch.simulate_batch`.
 
 The default step (:func:`~delaysusp.simulation.integrate.default_step`) comes from the
 fastest mode and ``tau``; results are then within 1e-4 (relative) of a
