@@ -513,7 +513,9 @@ def paper_damper(car: QuarterCar) -> ConstantDamping:
     return ConstantDamping(cr=car.adjustable_damping)
 
 
-def closed_loop(car: QuarterCar, law: ControlLaw | None) -> tuple[LinearDDE, ForceLaw | None]:
+def closed_loop(
+    car: QuarterCar, law: ControlLaw | None, *, cache: dict | None = None
+) -> tuple[LinearDDE, ForceLaw | None]:
     """The system that is integrated: the car's linear part and the delayed force of ``law``.
 
     The delayed damper has one owner at a time. With ``law=None`` it is the
@@ -524,11 +526,16 @@ def closed_loop(car: QuarterCar, law: ControlLaw | None) -> tuple[LinearDDE, For
     law enters as a :class:`~delaysusp.model.force_law.ForceLaw`. This is the
     only place where the car's ``c_r`` is set aside.
 
+    ``cache`` (a dict) keeps the linear parts already built, per car.
+
     Returns
     -------
     dde : LinearDDE
     force_law : ForceLaw or None
     """
-    if law is None:
-        return quarter_car_dde(car), None
-    return quarter_car_dde(car.with_adjustable_damping(0.0)), law.force_law(car)
+    linear = car if law is None else car.with_adjustable_damping(0.0)
+    cache = {} if cache is None else cache
+    key = ("linear part", linear)
+    if key not in cache:
+        cache[key] = quarter_car_dde(linear)
+    return cache[key], None if law is None else law.force_law(car)

@@ -331,10 +331,7 @@ def simulate(
     """
     tau, duration = _validate(tau, duration, dt)
     cache = {} if cache is None else cache
-    key = (car, law)
-    if key not in cache:
-        cache[key] = closed_loop(car, law)
-    dde, force_law = cache[key]
+    dde, force_law = closed_loop(car, law, cache=cache)
     if dt is None:
         step_key = ("step", car, None if law is None else law.stiffest(), tau)
         if step_key not in cache:
