@@ -109,7 +109,7 @@ def test_config_file_then_flags_override(tmp_path, capsys):
         ("[model\ncr = 1", "not valid TOML"),
         ("[model]\nwheel = 3\n", "unknown key 'wheel'"),
         ("[model]\nsprung_mass = -1\n", "sprung_mass"),
-        ("[model]\ncr = 'x'\n", "adjustable_damping"),
+        ("[model]\ncr = 'x'\n", "[model] cr:"),  # the key as written, not adjustable_damping
         ("[stability]\ntau_max = 0\n", "tau_max"),
         ("[stability]\nfoo = 0\n", "unknown key 'foo'"),
         ("cr = 3\n", "[section]"),

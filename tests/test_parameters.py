@@ -6,7 +6,6 @@ from dataclasses import fields
 
 import pytest
 
-from delaysusp.cli.config import ConfigError, load_config
 from delaysusp.model.parameters import (
     CAR_PARAMETERS,
     DELAY,
@@ -65,18 +64,3 @@ def test_law_parameters_only_with_control():
 def test_unknown_name_lists_the_known_ones():
     with pytest.raises(ValueError, match="known: adjustable_damping, base_damping, .*delay"):
         canonical_parameter("wheel")
-
-
-def test_config_model_keys_use_the_same_aliases(tmp_path):
-    cfg = tmp_path / "c.toml"
-    cfg.write_text("[model]\nm2 = 400\nsprung-mass = 410\nCR = 1300\n")
-    model = load_config(cfg)["model"]
-    assert model == {"sprung_mass": 410, "adjustable_damping": 1300}
-
-
-@pytest.mark.parametrize("key", ["tau", "delay", "gain"])
-def test_config_model_rejects_what_is_not_a_car_parameter(tmp_path, key):
-    cfg = tmp_path / "c.toml"
-    cfg.write_text(f"[model]\n{key} = 0.1\n")
-    with pytest.raises(ConfigError, match=f"unknown key '{key}'"):
-        load_config(cfg)

@@ -420,6 +420,9 @@ def test_impossible_destination_fails_before_the_study(tmp_path, capsys, monkeyp
         t0 = time.perf_counter()
         assert main(["reproduce", "--out", str(target), "--quiet"]) == 2
         err = capsys.readouterr().err
-        assert err.startswith("delaysusp: error: cannot write the report") and err.count("\n") == 1
+        assert (
+            err.startswith("delaysusp reproduce: error: cannot write the report")
+            and err.count("\n") == 1
+        )
         assert time.perf_counter() - t0 < 5
     assert sorted(p.name for p in tmp_path.iterdir()) == ["file"]

@@ -31,6 +31,9 @@ COMMANDS = {
     "design": "design_cmd",
     "reproduce": "reproduce_cmd",
 }
+#: The tables a ``--config`` file may hold: ``[model]`` and one per command that takes
+#: the file (``reproduce`` is the paper's fixed study: no model options, no ``--config``).
+CONFIG_TABLES = ("model", *(name for name in COMMANDS if name != "reproduce"))
 
 
 def command_module(name: str):
@@ -59,12 +62,19 @@ def build_parser(only: str | None = None) -> tuple[Parser, dict[str, Parser]]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Run the CLI; returns the exit status (2 for bad input)."""
+    """Run the CLI; returns the exit status (2 for bad input).
+
+    Every error, argparse's and the commands' alike, is one line on stderr in
+    one form: ``delaysusp <command>: error: <message>`` (``delaysusp: error:``
+    when no command was named).
+    """
     argv = list(sys.argv[1:] if argv is None else argv)
-    parser, subparsers = build_parser(argv[0] if argv and argv[0] in COMMANDS else None)
+    command = argv[0] if argv and argv[0] in COMMANDS else None
+    prog = f"delaysusp {command}" if command else "delaysusp"
     try:
-        if argv and argv[0] in subparsers:
-            apply_config(subparsers[argv[0]], argv[1:], argv[0])
+        parser, subparsers = build_parser(command)
+        if command:
+            apply_config(subparsers[command], argv[1:], command, tables=CONFIG_TABLES)
         args = parser.parse_args(argv)
         if args.command is None:
             parser.print_help(sys.stderr)
@@ -72,11 +82,11 @@ def main(argv: list[str] | None = None) -> int:
         with figures_to_files():
             return int(args._run(args) or 0)
     except CliError as exc:
-        print(f"{exc.prog}: error: {exc}", file=sys.stderr)
+        print(f"{prog}: error: {exc}", file=sys.stderr)
         return 2
     except BrokenPipeError:  # output piped into e.g. `head`
         sys.stderr.close()
         return 0
     except KeyboardInterrupt:
-        print("delaysusp: interrupted", file=sys.stderr)
+        print(f"{prog}: interrupted", file=sys.stderr)
         return 130

@@ -13,16 +13,17 @@ import os
 import re
 import sys
 import tempfile
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import Callable, Collection, Iterator, Mapping
 from pathlib import Path
 from typing import Any
 
 from .._util.jsonclean import clean_json
-from .config import MODEL_KEYS, ConfigError, load_config
+from .config import MODEL_KEYS, ConfigError, load_config, model_key
 
 __all__ = [
     "CliError",
     "Parser",
+    "warn",
     "number",
     "apply_config",
     "print_json",
@@ -34,18 +35,26 @@ __all__ = [
 
 
 class CliError(Exception):
-    """Bad input: printed as one line, exit status 2."""
+    """Bad input: printed as one line, exit status 2.
 
-    def __init__(self, message: str, prog: str = "delaysusp") -> None:
-        super().__init__(message)
-        self.prog = prog
+    :func:`delaysusp.cli.main` prints it as ``delaysusp <command>: error: <message>``
+    (``delaysusp: error:`` before a command is known), the same form as argparse's
+    own errors (:class:`Parser`).
+    """
 
 
 class Parser(argparse.ArgumentParser):
     """ArgumentParser whose errors are one line and exit status 2 (no usage dump)."""
 
     def error(self, message: str):  # type: ignore[override]
-        raise CliError(message, prog=self.prog)
+        raise CliError(message)
+
+
+def warn(args: argparse.Namespace, message: str) -> None:
+    """One line on stderr for input that is odd but usable: ``delaysusp <command>: warning: ...``."""
+    command = getattr(args, "command", None)
+    prog = f"delaysusp {command}" if command else "delaysusp"
+    print(f"{prog}: warning: {message}", file=sys.stderr)
 
 
 def number(
@@ -81,43 +90,94 @@ def number(
     return convert
 
 
-def apply_config(parser: argparse.ArgumentParser, argv: list[str], command: str) -> None:
+def apply_config(
+    parser: argparse.ArgumentParser,
+    argv: list[str],
+    command: str,
+    *,
+    tables: Collection[str] | None = None,
+) -> None:
     """Load ``--config`` (if given) and set its values as the parser's defaults.
 
     ``[model]`` fills the model options, ``[<command>]`` the command's own options
-    (keys are option names with ``_`` or ``-``). Values go through the same
-    validation as flags.
+    (keys are option names with ``_`` or ``-``); the tables of other commands are
+    allowed (one file can serve several commands) and skipped, any other table
+    is an error (``tables``: the allowed names). Values go through the same
+    validation as flags; every message names the key as the file writes it.
+    A command without ``--config`` (``reproduce``) is left to argparse, which
+    refuses the option.
     """
+    actions = {a.dest: a for a in parser._actions}  # noqa: SLF001 - argparse has no public map
+    if "config" not in actions:
+        return
     pre = argparse.ArgumentParser(add_help=False)
     pre.add_argument("--config")
     known, _ = pre.parse_known_args(argv)
     if not known.config:
         return
     try:
-        data = load_config(known.config)
+        data = load_config(known.config, tables)
     except ConfigError as exc:
         raise CliError(str(exc)) from None
-    actions = {a.dest: a for a in parser._actions}  # noqa: SLF001 - argparse has no public map
     defaults: dict[str, Any] = {}
+    written: dict[str, str] = {}  # dest -> the key that set it
     for section, table in data.items():
         if section not in ("model", command):
             continue
         for key, value in table.items():
-            dest = key.replace("-", "_")
-            action = actions.get(dest)
-            if (
-                action is None
-                or dest in ("config", "help")
-                or (section == "model" and dest not in MODEL_KEYS)
-            ):
-                raise CliError(f"config [{section}]: unknown key {key!r}")
-            if action.type is not None:
-                try:
-                    value = action.type(value)
-                except argparse.ArgumentTypeError as exc:
-                    raise CliError(f"config [{section}] {key}: {exc}") from None
-            defaults[dest] = value
+            dest = _config_dest(section, key, actions)
+            if dest in written:
+                raise CliError(
+                    f"config [{section}]: {written[dest]!r} and {key!r} set the same option; "
+                    "keep one"
+                )
+            written[dest] = key
+            defaults[dest] = _config_value(actions[dest], value, f"config [{section}] {key}")
+            if actions[dest].required:  # the file gives it: the flag is no longer needed
+                actions[dest].required = False
     parser.set_defaults(**defaults)
+
+
+def _config_dest(section: str, key: str, actions: Mapping[str, argparse.Action]) -> str:
+    """The parser destination a config key sets; CliError for a key that sets none."""
+    if section == "model":
+        dest = model_key(key)
+        if dest is None or dest not in actions:  # pragma: no cover - load_config checked it
+            raise CliError(f"config [model]: unknown key {key!r}; allowed: {', '.join(MODEL_KEYS)}")
+        return dest
+    dest = key.replace("-", "_")
+    if dest in MODEL_KEYS or model_key(key) is not None:
+        raise CliError(f"config [{section}]: {key!r} is a model parameter; set it in [model]")
+    options = sorted(
+        d
+        for d, a in actions.items()
+        if a.option_strings and d not in ("config", "help", *MODEL_KEYS)
+    )
+    if dest not in options:
+        raise CliError(f"config [{section}]: unknown key {key!r}; allowed: {', '.join(options)}")
+    return dest
+
+
+def _config_value(action: argparse.Action, value: Any, where: str) -> Any:
+    """A config value checked as argparse checks the flag's text (type, choices, on/off)."""
+    if action.nargs == 0:  # --json, --quiet, --resume: on/off switches
+        if not isinstance(value, bool):
+            raise CliError(f"{where}: {value!r} is not true or false")
+        return action.const if value else action.default
+    if action.type is not None:
+        try:
+            value = action.type(value)
+        except argparse.ArgumentTypeError as exc:
+            raise CliError(f"{where}: {exc}") from None
+        except (TypeError, ValueError):
+            choices = f"; allowed: {', '.join(map(str, action.choices))}" if action.choices else ""
+            raise CliError(f"{where}: invalid value {value!r}{choices}") from None
+    elif not isinstance(value, str):
+        raise CliError(f"{where}: {value!r} is not a string")
+    if action.choices is not None and value not in action.choices:
+        allowed = ", ".join(map(str, action.choices))
+        raise CliError(f"{where}: {value!r} is not allowed; allowed: {allowed}")
+    return value
 
 
 def print_json(obj: Any) -> None:
