@@ -86,6 +86,7 @@ def test_user_bands_and_wavelet(capsys):
     "argv,needle",
     [
         (["--bands", "20:10"], "band"),
+        (["--bands", "0:20,10:30"], "bands 0:20 and 10:30 overlap"),
         (["--bands", "0:150"], "Nyquist"),
         (["--signal", "speed"], "--signal"),
         (["--method", "fft"], "--method"),

@@ -107,6 +107,30 @@ def test_profile_from_csv(tmp_path):
 
 
 @pytest.mark.parametrize(
+    "text,line",
+    [
+        ("distance_m,height_m\n0,0\n1,0.01,5\n2,0\n", 3),  # a third column
+        ("0,0\n1,0.01,\n2,0\n", 2),  # a trailing comma is a third (empty) column
+        ("distance_m,height_m,speed\n0,0,1\n1,0.01,1\n", 1),  # a header of three
+        ("# comment\n\n0,0\n1\n", 4),  # one column
+    ],
+)
+def test_profile_rows_have_exactly_two_columns(tmp_path, text, line):
+    path = tmp_path / "p.csv"
+    path.write_text(text)
+    with pytest.raises(ValueError, match=rf"p.csv:{line}: expected 2 columns"):
+        ProfileRoad.from_csv(path, speed_m_s=1.0)
+
+
+def test_profile_header_after_comments_and_blank_lines(tmp_path):
+    path = tmp_path / "p.csv"
+    path.write_text("# measured 2024\n\ndistance_m,height_m\n0,0.5\n1,0.51\n\n2,0.5\n")
+    road = ProfileRoad.from_csv(path, speed_m_s=1.0)
+    assert road.distance.tolist() == [0.0, 1.0, 2.0]
+    np.testing.assert_allclose(road.height, [0.0, 0.01, 0.0], atol=1e-12)
+
+
+@pytest.mark.parametrize(
     "make",
     [
         lambda: SpeedBump(height=-0.1),

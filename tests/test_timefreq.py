@@ -49,9 +49,29 @@ def test_band_shares_sum_to_one_over_full_coverage():
 
 def test_parse_bands():
     assert parse_bands("0:20, 20:40,40:100") == [(0.0, 20.0), (20.0, 40.0), (40.0, 100.0)]
-    for bad in ("0-20", "20:10", "a:b", "0:inf", "-1:3"):
+    for bad in ("0-20", "20:10", "a:b", "0:inf", "-1:3", "0:20,,20:40", "0:20,"):
         with pytest.raises(ValueError, match="band"):
             parse_bands(bad)
+
+
+@pytest.mark.parametrize(
+    "text,pair",
+    [
+        ("0:20,10:30", "0:20 and 10:30"),
+        ("20:40,0:25", "0:25 and 20:40"),
+        ("0:20,0:20", "0:20 and 0:20"),
+    ],
+)
+def test_overlapping_bands_are_refused(text, pair):
+    """Shares of overlapping bands would sum past 100 %; touching bands are fine."""
+    with pytest.raises(ValueError, match=f"bands {pair} overlap"):
+        parse_bands(text)
+    assert parse_bands("20:40,0:20") == [(20.0, 40.0), (0.0, 20.0)]
+    spec = spectrogram(np.random.default_rng(0).normal(size=800), 200.0)
+    with pytest.raises(ValueError, match="overlap"):
+        band_power(spec, [(0.0, 20.0), (10.0, 30.0)])
+    with pytest.raises(ValueError, match="no band"):
+        band_power(spec, [])
 
 
 def test_non_finite_signal_rejected():

@@ -27,11 +27,12 @@ road                      :func:`add_road_options`, :func:`road_from_args`,
 from __future__ import annotations
 
 import argparse
+from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
 from ..model.parameters import CAR_PARAMETERS, DELAY
 from ..model.quarter_car import PAPER_TABLE2, QuarterCar
-from .common import CliError, number
+from .common import CliError, number, warn, with_flags
 from .config import MODEL_KEYS
 
 if TYPE_CHECKING:
@@ -72,6 +73,11 @@ Target = argparse.ArgumentParser | argparse._ArgumentGroup  # noqa: SLF001 - arg
 #: Flags not spelled like their parameter: ``--cr`` is the paper's c_r.
 _MODEL_FLAGS = {"adjustable_damping": "--cr"}
 
+#: QuarterCar field -> its flag, for the car's messages (``--sprung-mass``, ``--cr``).
+MODEL_FLAGS = {
+    p.name: _MODEL_FLAGS.get(p.name, "--" + p.name.replace("_", "-")) for p in CAR_PARAMETERS
+}
+
 
 def add_model_options(parser: argparse.ArgumentParser) -> None:
     """One flag per quarter-car parameter (:mod:`delaysusp.model.parameters`), plus ``--config``."""
@@ -80,7 +86,7 @@ def add_model_options(parser: argparse.ArgumentParser) -> None:
     )
     for p in CAR_PARAMETERS:
         group.add_argument(
-            _MODEL_FLAGS.get(p.name, "--" + p.name.replace("_", "-")),
+            MODEL_FLAGS[p.name],
             dest=p.name,
             type=number(minimum=0, exclusive=p.positive, unit=p.unit),
             default=getattr(PAPER_TABLE2, p.name),
@@ -94,11 +100,11 @@ def add_model_options(parser: argparse.ArgumentParser) -> None:
 
 
 def model_from_args(args: argparse.Namespace) -> QuarterCar:
-    """Build the quarter car from parsed options."""
+    """Build the quarter car from parsed options; its errors name the flags."""
     try:
         return QuarterCar(**{name: getattr(args, name) for name in MODEL_KEYS})
     except ValueError as exc:
-        raise CliError(str(exc)) from None
+        raise with_flags(exc, MODEL_FLAGS) from None
 
 
 # -- output ------------------------------------------------------------------------
@@ -121,20 +127,36 @@ def add_quiet_option(parser: Target) -> None:
 _DELAY = number(minimum=0, exclusive=DELAY.positive, unit=DELAY.unit)
 
 
-def parse_taus(text: Any) -> list[float]:
-    """Delays [s] from ``0.02`` or ``0.024,0.025`` (or a number or list, from a config file)."""
+def _number_list(
+    text: Any, convert: Callable[[Any], float], noun: str, allowed: str
+) -> list[float]:
+    """Numbers from ``"1,5,10"`` (or, from a config file, a number or a list of them).
+
+    Every comma-separated item must be a number: an empty item (``0.01,,0.02``,
+    a trailing comma) is refused, not skipped, since it is most often a value
+    the user meant to type.
+    """
     if isinstance(text, (int, float)) and not isinstance(text, bool):
         items = [text]
     elif isinstance(text, list):
         items = text
     else:
-        items = [s for s in str(text).split(",") if s.strip()]
-    taus = [_DELAY(s) for s in items]
-    if not taus:
-        raise argparse.ArgumentTypeError(
-            "no delay given; allowed: numbers >= 0 [s], comma-separated"
-        )
-    return taus
+        items = str(text).split(",")
+        if all(not s.strip() for s in items):
+            items = []
+        elif any(not s.strip() for s in items):
+            raise argparse.ArgumentTypeError(
+                f"{str(text)!r} has an empty item; allowed: {allowed}, comma-separated"
+            )
+    values = [convert(s) for s in items]
+    if not values:
+        raise argparse.ArgumentTypeError(f"no {noun} given; allowed: {allowed}, comma-separated")
+    return values
+
+
+def parse_taus(text: Any) -> list[float]:
+    """Delays [s] from ``0.02`` or ``0.024,0.025`` (or a number or list, from a config file)."""
+    return _number_list(text, _DELAY, "delay", "numbers >= 0 [s]")
 
 
 def add_tau_option(
@@ -175,7 +197,12 @@ def add_duration_option(target: Target, help: str, *, default: float) -> None:
 
 
 #: Parameters of :func:`delaysusp.simulation.simulate.simulate` -> the flags that set them.
-SIMULATION_FLAGS = {"dt": "--dt", "duration": "--duration", "state_bound": "--state-bound"}
+SIMULATION_FLAGS = {
+    "tau": "--tau",
+    "dt": "--dt",
+    "duration": "--duration",
+    "state_bound": "--state-bound",
+}
 
 
 def add_simulation_options(parser: argparse.ArgumentParser, *, tau_list: bool = True) -> None:
@@ -221,13 +248,12 @@ def workers_from_args(args: argparse.Namespace) -> int | None:
 # -- frequencies -------------------------------------------------------------------
 
 
+_FREQUENCY = number(minimum=0, unit="Hz")
+
+
 def parse_frequencies(text: Any) -> list[float]:
-    """Frequencies [Hz], >= 0, from ``1,5,10``."""
-    conv = number(minimum=0, unit="Hz")
-    values = [conv(s) for s in str(text).split(",") if s.strip()]
-    if not values:
-        raise argparse.ArgumentTypeError("no frequency given; allowed: numbers >= 0 [Hz]")
-    return values
+    """Frequencies [Hz], >= 0, from ``1,5,10`` (or a number or list, from a config file)."""
+    return _number_list(text, _FREQUENCY, "frequency", "numbers >= 0 [Hz]")
 
 
 def add_frequency_option(target: Target, help: str) -> None:
@@ -338,8 +364,36 @@ def add_road_options(parser: argparse.ArgumentParser) -> None:
     )
 
 
+#: Road field -> its flag, per road kind, for the roads' messages.
+ROAD_FLAGS = {
+    "bump": {
+        "height": "--bump-height",
+        "length": "--bump-length",
+        "start": "--bump-start",
+        "speed_m_s": "--speed",
+    },
+    "iso8608": {"road_class": "--iso-class", "seed": "--seed", "speed_m_s": "--speed"},
+    "step": {"height": "--step-height", "start": "--start"},
+    "sine": {"amplitude": "--amplitude", "frequency": "--frequency", "start": "--start"},
+    "sweep": {
+        "amplitude": "--amplitude",
+        "f_start": "--f-start",
+        "f_end": "--f-end",
+        "sweep_time": "--sweep-time",
+        "start": "--start",
+    },
+    "csv": {"start": "--start", "speed_m_s": "--speed"},
+}
+
+
 def road_from_args(args: argparse.Namespace) -> Road:
-    """Build the road from parsed options (``--speed`` [km/h] to ``speed_m_s`` [m/s])."""
+    """Build the road from parsed options (``--speed`` [km/h] to ``speed_m_s`` [m/s]).
+
+    With a ``--duration`` (every command that simulates), a road input that
+    starts at or after the end of the simulated time is refused (the car would
+    never meet it), and one the simulation leaves before the car is across (a
+    bump, a sweep, a profile cut short) gets a one-line warning.
+    """
     from ..model.roads import (
         KMH,
         ISO8608Road,
@@ -353,37 +407,64 @@ def road_from_args(args: argparse.Namespace) -> Road:
     kind = args.road
     kmh = args.speed if args.speed is not None else DEFAULT_SPEED_KMH.get(kind, 10.0)
     v = kmh * KMH
+    duration = getattr(args, "duration", None)
     try:
         if kind == "bump":
-            return SpeedBump(
+            road = SpeedBump(
                 height=args.bump_height, length=args.bump_length, speed_m_s=v, start=args.bump_start
             )
-        if kind == "iso8608":
-            return ISO8608Road(args.iso_class, speed_m_s=v, seed=int(args.seed))
-        if kind == "step":
-            return StepRoad(height=args.step_height, start=args.start)
-        if kind == "sine":
-            return SineRoad(amplitude=args.amplitude, frequency=args.frequency, start=args.start)
-        if kind == "sweep":
+            _check_start(args, "--bump-start", road.start, road.crossing_time, "the bump")
+        elif kind == "iso8608":
+            road = ISO8608Road(args.iso_class, speed_m_s=v, seed=int(args.seed))
+        elif kind == "step":
+            road = StepRoad(height=args.step_height, start=args.start)
+            _check_start(args, "--start", road.start, 0.0, "the step")
+        elif kind == "sine":
+            road = SineRoad(amplitude=args.amplitude, frequency=args.frequency, start=args.start)
+            _check_start(args, "--start", road.start, 0.0, "the sine road")
+        elif kind == "sweep":
             sweep_time = args.sweep_time
-            if sweep_time is None:
-                sweep_time = args.duration - args.start
-                if sweep_time <= 0:
-                    raise ValueError("--start must be before the end of --duration")
-            return SweptSineRoad(
+            if sweep_time is None and duration is not None:
+                _check_start(args, "--start", args.start, 0.0, "the sweep road")
+                sweep_time = duration - args.start
+            road = SweptSineRoad(
                 amplitude=args.amplitude,
                 f_start=args.f_start,
                 f_end=args.f_end,
                 sweep_time=sweep_time,
                 start=args.start,
             )
-        if kind == "csv":
+            _check_start(args, "--start", road.start, road.sweep_time, "the sweep road")
+        elif kind == "csv":
             if not args.profile:
-                raise ValueError("--road csv needs --profile FILE.csv")
-            return ProfileRoad.from_csv(args.profile, speed_m_s=v, start=args.start)
+                raise CliError("--road csv needs --profile FILE.csv")
+            road = ProfileRoad.from_csv(args.profile, speed_m_s=v, start=args.start)
+            _check_start(args, "--start", road.start, road.duration, "the profile")
+        else:  # pragma: no cover - argparse choices
+            raise CliError(f"unknown road {kind!r}")
     except ValueError as exc:
-        raise CliError(str(exc)) from None
-    raise CliError(f"unknown road {kind!r}")  # pragma: no cover - argparse choices
+        raise with_flags(exc, ROAD_FLAGS.get(kind, {})) from None
+    return road
+
+
+def _check_start(
+    args: argparse.Namespace, flag: str, start: float, length: float, what: str
+) -> None:
+    """Refuse a road input that starts after the simulated time; warn if it is cut short."""
+    duration = getattr(args, "duration", None)
+    if duration is None:
+        return
+    if start >= duration:
+        raise CliError(
+            f"{flag} {start:g} s is at or after the end of --duration {duration:g} s: "
+            f"the car never reaches {what}; use {flag} below {duration:g} s or a longer --duration"
+        )
+    if start + length > duration * (1 + 1e-12):  # a sweep filling the run exactly is fine
+        warn(
+            args,
+            f"the simulation ends at {duration:g} s, before the car is across {what} "
+            f"({start:g} to {start + length:.4g} s); the result covers part of it",
+        )
 
 
 # -- control law -------------------------------------------------------------------
@@ -439,6 +520,18 @@ def add_law_options(parser: argparse.ArgumentParser, *, allow_all: bool = False)
     )
 
 
+#: Control-law field -> its flag, for the laws' messages.
+LAW_FLAGS = {
+    "gain": "--gain",
+    "cr": "--gain",
+    "sky_gain": "--gain",
+    "ground_gain": "--gain",
+    "alpha": "--alpha",
+    "c_min": "--c-min",
+    "c_max": "--c-max",
+}
+
+
 def law_from_args(args: argparse.Namespace, name: str | None = None) -> ControlLaw:
     """The law from parsed options (``name`` overrides ``--law``; ``--cr`` is the constant law's gain)."""
     from ..model.control_laws import make_law
@@ -458,4 +551,4 @@ def law_from_args(args: argparse.Namespace, name: str | None = None) -> ControlL
             semiactive=damper == "semiactive",
         )
     except ValueError as exc:
-        raise CliError(str(exc)) from None
+        raise with_flags(exc, LAW_FLAGS) from None

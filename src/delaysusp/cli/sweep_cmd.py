@@ -18,8 +18,9 @@ import numpy as np
 from ..model.axes import parse_axis
 from ..studies.sweep import SweepSpec, run_sweep
 from ..studies.sweep_io import SweepLockedError
-from .common import CliError, number, print_json
+from .common import CliError, number, print_json, with_flags
 from .options import (
+    SIMULATION_FLAGS,
     add_law_options,
     add_model_options,
     add_output_options,
@@ -32,6 +33,19 @@ from .options import (
 from .progress import progress_bar
 
 __all__ = ["NAME", "HELP", "configure", "run"]
+
+#: Parameters of :class:`~delaysusp.studies.sweep.SweepSpec` and
+#: :func:`~delaysusp.studies.sweep.run_sweep` -> the flags that set them.
+FLAGS = {
+    **SIMULATION_FLAGS,
+    "tau": "--tau",
+    "resume": "--resume",
+    "overwrite": "--overwrite",
+    "executor": "--executor",
+    "scheduler": "--scheduler",
+    "workers": "--workers",
+    "chunk": "--chunk",
+}
 
 NAME = "sweep"
 HELP = (
@@ -97,9 +111,12 @@ def run(args: argparse.Namespace) -> int:
     law = law_from_args(args)
     if args.scheduler and args.executor != "dask":
         raise CliError("--scheduler needs --executor dask")
-    try:
+    try:  # the axis messages quote the spec as the user wrote it
         x = parse_axis(args.x, control=True)
         y = parse_axis(args.y, control=True)
+    except ValueError as exc:
+        raise CliError(str(exc)) from None
+    try:
         spec = SweepSpec(
             x,
             y,
@@ -112,7 +129,7 @@ def run(args: argparse.Namespace) -> int:
             state_bound=args.state_bound,
         )
     except ValueError as exc:
-        raise CliError(str(exc)) from None
+        raise with_flags(exc, FLAGS) from None
     try:
         with progress_bar("sweep", quiet=args.quiet, unit="sim") as bar:
             result = run_sweep(
@@ -130,8 +147,10 @@ def run(args: argparse.Namespace) -> int:
         raise CliError(
             f"{args.out} exists; use --resume to continue it or --overwrite to start again"
         ) from None
-    except (SweepLockedError, ValueError) as exc:
+    except SweepLockedError as exc:
         raise CliError(str(exc)) from None
+    except ValueError as exc:
+        raise with_flags(exc, FLAGS) from None
     except ImportError as exc:
         raise CliError(str(exc)) from None
     except OSError as exc:

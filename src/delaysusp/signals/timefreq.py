@@ -27,6 +27,7 @@ __all__ = [
     "wavelet_scalogram",
     "band_power",
     "parse_bands",
+    "check_bands",
     "default_bands",
     "MIN_SAMPLING_RATE",
 ]
@@ -347,7 +348,34 @@ def parse_bands(text: str) -> list[tuple[float, float]]:
         if not (math.isfinite(lo) and math.isfinite(hi) and 0 <= lo < hi):
             raise ValueError(f"bad band {part!r}: need 0 <= LO < HI, finite [Hz]")
         bands.append((lo, hi))
+    check_bands(bands)
     return bands
+
+
+def check_bands(bands: list[tuple[float, float]]) -> None:
+    """Refuse band lists whose shares cannot add up: empty, or two bands that overlap.
+
+    Bands ``[lo, hi)`` may touch (``0:20,20:40``) but not overlap
+    (``0:20,10:30``): a bin in both would be counted twice and the shares would
+    sum past 100 %. Order does not matter.
+
+    Raises
+    ------
+    ValueError
+        No band, a band that is not ``0 <= lo < hi`` (finite), or an overlap (named).
+    """
+    if len(bands) == 0:
+        raise ValueError("no band given; expected LO:HI in Hz, e.g. 0:20")
+    for lo, hi in bands:
+        if not (math.isfinite(lo) and math.isfinite(hi) and 0 <= lo < hi):
+            raise ValueError(f"bad band {lo:g}:{hi:g}: need 0 <= LO < HI, finite [Hz]")
+    ordered = sorted(bands)
+    for (lo1, hi1), (lo2, hi2) in zip(ordered, ordered[1:], strict=False):
+        if lo2 < hi1:
+            raise ValueError(
+                f"bands {lo1:g}:{hi1:g} and {lo2:g}:{hi2:g} overlap, so their shares would "
+                "sum past 100 %; give disjoint bands (each LO at or above the previous HI)"
+            )
 
 
 def default_bands(nyquist: float, width: float = 20.0) -> list[tuple[float, float]]:
@@ -360,8 +388,10 @@ def band_power(spec: Spectrogram, bands: list[tuple[float, float]]) -> BandPower
     """Energy of each band ``[lo, hi)`` [Hz] over time and in total.
 
     A bin belongs to the band containing its centre frequency; the highest
-    band also takes a bin exactly at its upper edge (Nyquist).
+    band also takes a bin exactly at its upper edge (Nyquist). The bands must
+    not overlap (:func:`check_bands`), so that the shares sum to at most 1.
     """
+    check_bands(bands)
     f = spec.frequencies
     top = max(hi for _, hi in bands)
     power, energy = [], []

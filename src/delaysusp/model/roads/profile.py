@@ -66,24 +66,37 @@ class ProfileRoad(DrivenRoad):
     def from_csv(cls, path: str | Path, speed_m_s: float, start: float = 0.0) -> ProfileRoad:
         """Read ``distance [m], height [m]`` rows (an optional header line is skipped).
 
+        Every row has exactly two columns: a third one (a speed, a second
+        height, a trailing comma) is an error naming its line, not a column
+        silently dropped. Blank lines and ``#`` comments are skipped.
+
         Raises
         ------
         ValueError
-            Unreadable file or rows that are not two numbers.
+            Unreadable file, or a row that is not two numbers (``path:line:``).
         """
         path = Path(path)
         try:
             text = path.read_text(encoding="utf-8")
         except OSError as exc:
             raise ValueError(f"cannot read profile {str(path)!r}: {exc.strerror}") from None
+        except UnicodeDecodeError:
+            raise ValueError(f"profile {str(path)!r} is not UTF-8 text") from None
         rows = []
+        seen_line = False
         for lineno, row in enumerate(csv.reader(text.splitlines()), 1):
-            if not row or row[0].lstrip().startswith("#"):
+            if not row or not "".join(row).strip() or row[0].lstrip().startswith("#"):
                 continue
+            first, seen_line = not seen_line, True
+            if len(row) != 2:
+                raise ValueError(
+                    f"{path}:{lineno}: expected 2 columns 'distance_m,height_m', "
+                    f"got {len(row)}: {row!r}"
+                )
             try:
                 rows.append((float(row[0]), float(row[1])))
-            except (ValueError, IndexError):
-                if not rows and lineno == 1:
+            except ValueError:
+                if first:
                     continue  # header
                 raise ValueError(
                     f"{path}:{lineno}: expected 'distance_m,height_m', got {row!r}"
