@@ -66,7 +66,12 @@ def configure(parser: argparse.ArgumentParser) -> None:
         help="first axis: tau, a model parameter (cr, k2, ...) or a law parameter "
         "(gain, csky, cgnd, alpha, cmin, cmax)",
     )
-    g.add_argument("--y", required=True, metavar="NAME:START:STOP:COUNT", help="second axis")
+    g.add_argument(
+        "--y",
+        required=True,
+        metavar="NAME:START:STOP:COUNT",
+        help="second axis, another of the names --x takes",
+    )
     g.add_argument(
         "--out",
         required=True,
