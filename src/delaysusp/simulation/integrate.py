@@ -157,7 +157,7 @@ def check_step(dde: LinearDDE, dt: float) -> None:
     if omega * float(dt) > RK4_STABILITY_LIMIT:
         raise ValueError(
             f"dt = {dt:g} s is beyond RK4's stability limit for this system: its fastest mode "
-            f"is {omega:.4g} rad/s and |lambda| dt = {omega * dt:.3g} > {RK4_STABILITY_LIMIT}; "
+            f"is {omega:.4g} rad/s and |lambda| times the step is {omega * dt:.3g} > {RK4_STABILITY_LIMIT}; "
             f"use dt <= {RK4_STABILITY_LIMIT / omega:.3g} s (or the default step)"
         )
 
