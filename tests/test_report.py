@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from delaysusp.cli import main
+from delaysusp.report.directory import ForeignFilesError, write_marker
 from delaysusp.report.writer import MARKER, NotAReportError, write_report
 from delaysusp.studies.paper import (
     PAPER_TABLE3,
@@ -223,13 +224,21 @@ def test_reasons_and_claims(tmp_path, study):
 
     # --- replacement and interruption, with this study (no second computation) ---
     out = tmp_path / "rep"
-    write_report(study, out)
+    written = write_report(study, out)
+    # a file an older version wrote (listed in the marker) goes; one of the user's stops the run
+    write_marker(out, [*written.files, "stale.txt"])
     (out / "stale.txt").write_text("from an older run")
     before = (out / "report.html").read_bytes()
     write_report(study, out)
     assert not (out / "stale.txt").exists()  # replaced whole
     assert (out / "report.html").read_bytes() == before
     assert [p.name for p in tmp_path.iterdir()] == ["rep"]  # no temp dirs left
+    (out / "mine.txt").write_text("the user's")
+    with pytest.raises(ForeignFilesError):
+        write_report(study, out)
+    assert (out / "mine.txt").is_file() and (out / "report.html").read_bytes() == before
+    (out / "mine.txt").unlink()
+    assert [p.name for p in tmp_path.iterdir()] == ["rep"]
 
     calls = []
 
@@ -238,6 +247,7 @@ def test_reasons_and_claims(tmp_path, study):
         if done == 3:  # after the third figure
             raise KeyboardInterrupt
 
+    write_marker(out, [*written.files, "stale.txt"])
     (out / "stale.txt").write_text("kept: the old report must survive")
     with pytest.raises(KeyboardInterrupt):
         write_report(study, out, progress=interrupt)
@@ -397,11 +407,16 @@ def test_random_road_aw_resolves_the_peak_near_the_critical_delay(reproduced):
     assert ours == pytest.approx(3.1075, abs=5e-4)  # the 800-point grid gave 3.1163
 
 
-def test_report_is_world_readable(reproduced):
+def test_report_modes_are_those_of_mkdir_and_open(reproduced):
+    from delaysusp._util.fileio import default_file_mode
+
+    # the umask of this process (the fixture ran under it); 0755/0644 under umask 022.
+    # Other umasks: tests/test_report_dir.py
     out = reproduced.out
-    assert out.stat().st_mode & 0o777 == 0o755
+    umask = 0o666 & ~default_file_mode()
+    assert out.stat().st_mode & 0o777 == 0o777 & ~umask
     for p in out.iterdir():
-        assert p.stat().st_mode & 0o777 == 0o644, p.name
+        assert p.stat().st_mode & 0o777 == default_file_mode(), p.name
 
 
 def test_impossible_destination_fails_before_the_study(tmp_path, capsys, monkeypatch):

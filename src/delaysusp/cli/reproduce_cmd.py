@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import sys
 import time
 from pathlib import Path
 
@@ -20,7 +21,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
         "--out",
         required=True,
         metavar="DIR",
-        help="report directory (created; an earlier report there is replaced whole)",
+        help="report directory (created; an earlier report there is replaced whole, "
+        "unless it also holds files of your own)",
     )
     add_quiet_option(parser)
 
@@ -32,14 +34,51 @@ def _part(bar: ProgressCallback | None, start: int, total: int) -> ProgressCallb
     return lambda done, _part_total: bar(start + done, total)
 
 
+def _destination_error(out: Path, exc: Exception) -> CliError:
+    """The one-line message for a destination that must not be replaced."""
+    from ..report.directory import ForeignFilesError
+
+    if isinstance(exc, ForeignFilesError):
+        n = len(exc.names)
+        return CliError(
+            f"{out} is a delaysusp report but also holds {n} file{'s' * (n != 1)} it did "
+            f"not write ({exc.listing}); replacing it would delete them: move them out, "
+            "or choose another --out directory"
+        )
+    return CliError(f"{out} exists and is not a delaysusp report; choose a new or empty directory")
+
+
+def _recover(out: Path) -> None:
+    """Restore or remove what killed runs left beside ``out``; say what was done (stderr)."""
+    from ..report.directory import recover_stranded
+
+    try:
+        done = recover_stranded(out)
+    except OSError as exc:
+        raise CliError(f"cannot write the report to {out}: {exc.strerror or exc}") from None
+    if done.restored_from is not None:
+        print(
+            f"delaysusp reproduce: restored the previous report to {out} from "
+            f"{done.restored_from.name} (an earlier run was killed while replacing it)",
+            file=sys.stderr,
+        )
+    for kept in done.kept:
+        print(
+            f"delaysusp reproduce: warning: kept {kept}, left by an earlier run: "
+            "it holds files that are not part of a report",
+            file=sys.stderr,
+        )
+
+
 def _check_destination(out: Path) -> None:
     """Fail before computing the whole study."""
-    from ..report.writer import check_writable_parent, is_replaceable
+    from ..report.directory import NotAReportError, check_replaceable, check_writable_parent
 
-    if not is_replaceable(out):
-        raise CliError(
-            f"{out} exists and is not a delaysusp report; choose a new or empty directory"
-        )
+    _recover(out)
+    try:
+        check_replaceable(out)
+    except NotAReportError as exc:
+        raise _destination_error(out, exc) from None
     try:
         check_writable_parent(out)
     except OSError as exc:
@@ -61,8 +100,8 @@ def run(args: argparse.Namespace) -> int:
         try:
             study = paper.run_study(progress=_part(bar, 0, total))
             written = write_report(study, out, progress=_part(bar, paper.STUDY_STEPS, total))
-        except NotAReportError as exc:
-            raise CliError(str(exc)) from None
+        except NotAReportError as exc:  # files added while the study ran
+            raise _destination_error(out, exc) from None
         except OSError as exc:
             raise CliError(f"cannot write the report to {out}: {exc}") from None
     seconds = time.perf_counter() - t0

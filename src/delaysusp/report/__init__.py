@@ -4,6 +4,7 @@
 * :mod:`.prose`: the explanatory text, section by section, as :mod:`.blocks`;
 * :mod:`.html` and :mod:`.markdown`: the two renderings of the same blocks;
 * :mod:`.figures`: the PNG figures (matplotlib);
-* :mod:`.writer`: the report directory, built aside and renamed into place,
-  with results.json and the CSV files.
+* :mod:`.writer`: the report's files, results.json and the CSV files;
+* :mod:`.directory`: which directory may be replaced, the swap into place,
+  and the recovery of what a killed run left.
 """

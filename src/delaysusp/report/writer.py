@@ -3,18 +3,14 @@
 :func:`write_report` builds the whole directory beside its destination and
 renames it into place at the end: a run interrupted half-way leaves no
 half-written report at ``DIR``, and a previous report there is replaced
-whole. Only a directory marked as a report (:data:`MARKER`) is ever replaced.
+whole. Only a directory marked as a report (:data:`MARKER`) that holds
+nothing but its own files is ever replaced; :mod:`.directory` has the rules
+and recovers what a killed run left.
 """
 
 from __future__ import annotations
 
-import contextlib
-import errno
 import json
-import os
-import re
-import shutil
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -22,6 +18,18 @@ from .._util.jsonclean import clean_json
 from .._util.progress import ProgressCallback
 from ..studies.paper import PaperStudy, compare_with_paper, paper_claims
 from ..studies.paper.data import PAPER_REFERENCE
+from .directory import (
+    MARKER,
+    ForeignFilesError,
+    NotAReportError,
+    build_directory,
+    check_replaceable,
+    check_writable_parent,
+    is_replaceable,
+    recover_stranded,
+    swap_into_place,
+    write_marker,
+)
 from .environment import environment
 from .figures import REPORT_FIGURES, save_report_figures
 from .html import render_html
@@ -33,23 +41,19 @@ __all__ = [
     "MARKER",
     "TITLE",
     "WRITE_STEPS",
+    "ForeignFilesError",
     "NotAReportError",
     "WrittenReport",
-    "is_replaceable",
+    "check_replaceable",
     "check_writable_parent",
+    "is_replaceable",
     "write_report",
 ]
 
-#: File that marks a directory as a delaysusp report (only such a directory is replaced).
-MARKER = ".delaysusp-report"
 #: Title of the HTML page and the markdown file.
 TITLE = "Delayed semi-active suspension: the paper's study reproduced"
 #: Steps :func:`write_report` reports through ``progress``: each figure, then CSV, pages, JSON.
 WRITE_STEPS = len(REPORT_FIGURES) + 3
-
-
-class NotAReportError(FileExistsError):
-    """The output directory exists, is not empty and is not a delaysusp report."""
 
 
 @dataclass(frozen=True)
@@ -71,65 +75,6 @@ class WrittenReport:
     markdown: Path
     json: Path
     files: list[str]
-
-
-def is_replaceable(path: Path) -> bool:
-    """``path`` is absent, an empty directory, or an earlier report (has :data:`MARKER`)."""
-    if not path.exists():
-        return True
-    if not path.is_dir():
-        return False
-    return (path / MARKER).is_file() or not any(path.iterdir())
-
-
-def check_writable_parent(out: str | Path) -> None:
-    """Raise :class:`OSError` unless a report directory can be created at ``out``.
-
-    Probes the nearest existing ancestor of ``out`` with a temporary
-    directory, so an impossible destination fails before the study runs.
-    """
-    out = Path(out).absolute()
-    base = out.parent
-    while not base.exists():
-        if base.parent == base:
-            break
-        base = base.parent
-    if not base.is_dir():
-        raise NotADirectoryError(errno.ENOTDIR, f"{base} is not a directory")
-    try:
-        probe = tempfile.mkdtemp(prefix=f".{out.name}.probe-", dir=base)
-    except OSError as exc:
-        raise OSError(exc.errno, f"cannot create a directory in {base} ({exc.strerror})") from None
-    os.rmdir(probe)
-
-
-def _remove_stale_partials(parent: Path, name: str) -> None:
-    """Remove leftovers of killed runs into the same directory (their process is gone)."""
-    for p in parent.glob(f".{name}.partial-*"):
-        m = re.search(r"\.partial-(\d+)-", p.name)
-        if not m:
-            continue
-        pid = int(m.group(1))
-        try:
-            os.kill(pid, 0)
-        except ProcessLookupError:
-            shutil.rmtree(p, ignore_errors=True)
-        except PermissionError:
-            pass
-
-
-def _publish_modes(out: Path) -> None:
-    """World-readable report: 0755 directories, 0644 files (mkdtemp makes 0700).
-
-    Applied to the finished temporary directory just before it is renamed into
-    place, so the report never appears at its final name with private modes.
-    """
-    os.chmod(out, 0o755)
-    for root, dirs, files in os.walk(out):
-        for d in dirs:
-            os.chmod(os.path.join(root, d), 0o755)
-        for f in files:
-            os.chmod(os.path.join(root, f), 0o644)
 
 
 def _write_contents(study: PaperStudy, tmp: Path, progress: ProgressCallback) -> list[str]:
@@ -160,24 +105,9 @@ def _write_contents(study: PaperStudy, tmp: Path, progress: ProgressCallback) ->
     }
     text = json.dumps(clean_json(results), indent=1, allow_nan=False, ensure_ascii=False)
     (tmp / "results.json").write_text(text + "\n", encoding="utf-8")
-    (tmp / MARKER).write_text("written by delaysusp reproduce\n", encoding="utf-8")
+    write_marker(tmp, files)  # last: a directory with a marker is a whole report
     progress(done + 3, WRITE_STEPS)  # results.json
     return files
-
-
-def _swap_into_place(tmp: Path, out: Path) -> None:
-    """Rename ``tmp`` to ``out``; an old report there moves aside first and goes last."""
-    if not out.exists():
-        os.rename(tmp, out)
-        return
-    old = Path(tempfile.mkdtemp(prefix=f".{out.name}.old-", dir=out.parent))
-    os.rename(out, old / "report")
-    try:
-        os.rename(tmp, out)
-    except BaseException:
-        os.rename(old / "report", out)  # put the previous report back
-        raise
-    shutil.rmtree(old, ignore_errors=True)
 
 
 def write_report(
@@ -190,7 +120,9 @@ def write_report(
 
     Everything is written into a hidden directory beside ``out_dir`` and
     renamed into place at the end; on any error or interruption that
-    directory is removed and ``out_dir`` is left as it was.
+    directory is removed and ``out_dir`` is left as it was. What killed runs
+    left beside ``out_dir`` is restored or removed first
+    (:func:`~.directory.recover_stranded`).
 
     Parameters
     ----------
@@ -198,7 +130,7 @@ def write_report(
         As returned by :func:`~delaysusp.studies.paper.run_study`.
     out_dir : str or Path
         Destination; must not exist, be empty, or hold an earlier report
-        (a directory with the :data:`MARKER` file).
+        (a directory with the :data:`MARKER` file) and nothing else.
     progress : callable, optional
         ``progress(done, total)`` after each of :data:`WRITE_STEPS` steps.
 
@@ -210,25 +142,17 @@ def write_report(
     ------
     NotAReportError
         ``out_dir`` exists and is something else (never deleted).
+    ForeignFilesError
+        ``out_dir`` is a report that also holds files it did not write
+        (never deleted).
     """
     out = Path(out_dir).absolute()
-    if not is_replaceable(out):
-        raise NotAReportError(
-            f"{out} exists and is not a delaysusp report (no {MARKER} file); "
-            "choose a new or empty directory"
-        )
-    parent = out.parent
-    parent.mkdir(parents=True, exist_ok=True)
-    _remove_stale_partials(parent, out.name)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.partial-{os.getpid()}-", dir=parent))
+    recover_stranded(out)  # first: it may restore the report a killed run moved aside
+    check_replaceable(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
     report = progress if progress is not None else (lambda _done, _total: None)
-    try:
+    with build_directory(out) as tmp:
         report(0, WRITE_STEPS)
         files = _write_contents(study, tmp, lambda done, _n: report(done, WRITE_STEPS))
-        _publish_modes(tmp)  # the modes it keeps under its final name
-        _swap_into_place(tmp, out)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            shutil.rmtree(tmp, ignore_errors=True)
-        raise
+        swap_into_place(tmp, out)
     return WrittenReport(out, out / "report.html", out / "report.md", out / "results.json", files)
