@@ -183,6 +183,17 @@ def default_step(
     h = min(MAX_STEP_PHASE, (120.0 * PHASE_TOLERANCE / span) ** 0.25) / omega
     if tau > 0:
         h = min(h, tau)
+    if not math.isfinite(omega):
+        raise ValueError(
+            "no usable step: the system's fastest mode is not finite (a gain, stiffness or "
+            "mass is out of range)"
+        )
+    if not h > 0:
+        raise ValueError(
+            f"no usable step: {duration:g} s at a fastest mode of {omega:.4g} rad/s would need "
+            f"more than {MAX_STEPS:.0e} steps; use a shorter duration, or check the gains, "
+            "stiffnesses and masses that make the system this fast"
+        )
     return h
 
 
@@ -202,7 +213,8 @@ def node_grid(
     h : float
         The uniform step ``duration / ceil(duration / dt)`` [s].
     """
-    steps = max(1, math.ceil(duration / dt - 1e-9))
+    ratio = duration / dt if dt > 0 else math.inf  # dt underflows to 0 for absurd durations
+    steps = max(1, math.ceil(ratio - 1e-9)) if math.isfinite(ratio) else math.inf
     if steps > MAX_STEPS:
         raise ValueError(
             f"{steps:.3g} steps of {dt:.3g} s over {duration:g} s is too many (at most "
