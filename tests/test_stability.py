@@ -202,3 +202,123 @@ def test_random_cars_root_count_matches_argument_principle(car, tau_max):
     if all(abs(cr - iv.hi) > 1e-9 * cr for iv in result.delay_independent_gain):
         inside = any(cr in iv for iv in result.delay_independent_gain)
         assert inside == result.delay_independent
+
+
+# -- issue 11: any delay range in bounded work ------------------------------------------
+
+CAR_1300 = PAPER_TABLE2.with_adjustable_damping(CR_UNSTABLE)
+
+
+def test_long_delay_range_is_cut_where_stability_cannot_return():
+    """tau_max = 1e9 s listed every one of ~3e10 switches (12 GB); now it stops where the
+    count can no longer reach 0, and every window is still there."""
+    import delaysusp.analysis.stability as st
+
+    long = quarter_car_stability(CAR_1300, 1e9)
+    short = quarter_car_stability(CAR_1300, 0.5)
+    assert long.delays_truncated and long.windows_complete
+    assert len(long.switches) <= st.MAX_LISTED_SWITCHES
+    assert long.listed_up_to < 1.0
+    assert long.stable_delay_intervals == short.stable_delay_intervals
+    assert long.critical_delay == short.critical_delay
+    # the JSON says where the list stops; the recorded keys are all still there
+    d = long.to_dict()
+    assert d["delays_truncated"] is True and d["stable_windows_complete"] is True
+    assert d["delays_listed_up_to"] == long.listed_up_to
+    assert set(short.to_dict()) < set(d)
+    assert all(c["delays_truncated"] for c in d["crossings"])
+    assert sum(c.delay_count for c in long.crossings) > 2e10
+    assert any("no stable window is missed" in n for n in long.notes)
+    # a short range is listed in full and says nothing new (the recorded outputs)
+    assert not short.delays_truncated and "delays_truncated" not in short.to_dict()
+
+
+def test_closed_form_count_equals_the_listed_switches():
+    """unstable_roots_at from the floor formula equals the switch list, at and between
+    the switch delays themselves (ties decided by the listed delays)."""
+    full = quarter_car_stability(CAR_1300, 30.0)  # ~900 switches: listed in full
+    assert not full.delays_truncated
+    cut = quarter_car_stability(CAR_1300, 1e9)
+    taus = sorted({sw.tau for sw in full.switches})
+    for t in taus:
+        after = [sw for sw in full.switches if sw.tau == t][-1].unstable_roots_after
+        assert full.unstable_roots_at(t) == after == cut.unstable_roots_at(t)
+        assert not full.is_stable_at(t) and not cut.is_stable_at(t)
+    rng = np.random.default_rng(0)
+    for t in rng.uniform(0.0, 30.0, 200):
+        listed = full.unstable_roots_tau0
+        for sw in full.switches:
+            if sw.tau <= t:
+                listed = sw.unstable_roots_after
+        assert cut.unstable_roots_at(t) == listed
+        assert cut.is_stable_at(t) == (listed == 0)
+
+
+def test_count_at_astronomical_delays():
+    """Beyond 2**52 periods the count is exact rational arithmetic, never an overflow."""
+    a = quarter_car_stability(CAR_1300, 1e300)
+    n = a.unstable_roots_at(1e300)
+    assert isinstance(n, int) and n > 10**300
+    assert not a.is_stable_at(1e300) and not a.is_stable_at(1e12)
+    # the floor formula itself: 2 (N1 - N2 + N3 - N4) with N_i ~ tau omega_i / 2 pi
+    expected = 2 * sum(c.direction * c.omega for c in a.crossings) * 1e12 / (2 * math.pi)
+    assert a.unstable_roots_at(1e12) == pytest.approx(expected, rel=1e-9)
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    car=cars | cars.map(lambda c: c.with_adjustable_damping(c.base_damping)),
+    factor=st.floats(1.0, 1e6),
+)
+def test_no_stable_window_after_the_listing_horizon(car, factor):
+    """The bound behind the cut: past the horizon at least one root stays unstable."""
+    result = quarter_car_stability(car, 1e9)
+    assert len(result.switches) <= 10_000
+    if not result.delays_truncated:
+        return
+    if any(c.direction for c in result.crossings):
+        assert result.windows_complete
+        assert result.unstable_roots_at(result.listed_up_to * factor) > 0
+    else:  # only touching pairs (c_r = c2): the count never changes, marginal points go on
+        assert not result.windows_complete
+        assert result.unstable_roots_at(result.listed_up_to * factor) == result.unstable_roots_tau0
+
+
+def test_switch_limit_cuts_the_list_and_says_so(monkeypatch):
+    """When even the no-return delay needs too many switches, the list stops at the limit;
+    the windows after it are declared unknown, the counts stay exact."""
+    import delaysusp.analysis.stability as st
+
+    monkeypatch.setattr(st, "MAX_LISTED_SWITCHES", 5)
+    a = quarter_car_stability(CAR_1300, 1.0)
+    assert a.delays_truncated and not a.windows_complete
+    assert len(a.switches) <= 5 and a.listed_up_to < 1.0
+    assert any("stable windows beyond it are not listed" in n for n in a.notes)
+    assert a.to_dict()["stable_windows_complete"] is False
+    monkeypatch.setattr(st, "MAX_LISTED_SWITCHES", 10_000)
+    full = quarter_car_stability(CAR_1300, 1.0)
+    for t in np.linspace(0.0, 1.0, 301):
+        assert a.unstable_roots_at(t) == full.unstable_roots_at(t)
+    assert a.stable_delay_intervals[0] == full.stable_delay_intervals[0]
+
+
+def test_stability_at_delays_beyond_tau_max():
+    a = quarter_car_stability(CAR_1300, 0.03)
+    assert a.is_stable_at(0.1) == quarter_car_stability(CAR_1300, 0.5).is_stable_at(0.1)
+    with pytest.raises(ValueError, match="tau"):
+        a.is_stable_at(-1.0)
+    with pytest.raises(ValueError, match="tau"):
+        a.unstable_roots_at(math.inf)
+
+
+def test_vectorised_counts_equal_the_scalar_ones():
+    a = quarter_car_stability(CAR_1300, 1e9)
+    full = quarter_car_stability(CAR_1300, 30.0)
+    taus = np.concatenate(
+        [[0.0], [sw.tau for sw in full.switches], np.random.default_rng(1).uniform(0, 1e3, 500)]
+    )
+    many = a.unstable_roots_at_many(taus)
+    assert many.dtype == np.int64
+    assert many.tolist() == [a.unstable_roots_at(float(t)) for t in taus]
+    huge = a.unstable_roots_at_many([1e300, 1.0])
+    assert huge.dtype == object and huge[0] == a.unstable_roots_at(1e300)

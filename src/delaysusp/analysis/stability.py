@@ -12,6 +12,12 @@ Section 3 of Wang, Luo & Zhang (2023), done in full:
 * crossing direction ``sgn Re ds/dtau = sgn F'(omega_i)`` (eq. 25-30);
 * the full ordered sequence of stability switches up to ``tau_max`` and every
   stable delay interval (the paper stops at the first);
+* the number of right-half-plane roots at *any* delay in closed form,
+  ``n(tau) = n0 + 2 sum_i direction_i #{k : tau_{i,k} <= tau}`` with
+  ``#{k} = floor((tau omega_i - theta_i) / 2 pi) + 1`` (eq. 24), so a long
+  delay range costs nothing: the switches are *listed* only up to the delay
+  after which stability cannot return (below), or up to
+  :data:`MAX_LISTED_SWITCHES`, and the result says where the list stops;
 * the gain interval that is stable for every delay when ``Q`` scales with a
   gain (``c_r`` for the quarter car): stable at tau = 0 and ``F`` without
   positive root (conditions a, b; eq. 8-14), with exact boundaries.
@@ -20,7 +26,8 @@ Section 3 of Wang, Luo & Zhang (2023), done in full:
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
+from fractions import Fraction
 
 import numpy as np
 from numpy.polynomial import polynomial as npoly
@@ -37,9 +44,43 @@ __all__ = [
     "StabilityAnalysis",
     "analyze_delay_stability",
     "quarter_car_stability",
+    "MAX_LISTED_SWITCHES",
 ]
 
 TWO_PI = 2.0 * math.pi
+
+#: Most stability switches (all crossings together) listed in ``switches`` and
+#: ``Crossing.delays``; 16 bytes of delay and a small object each. The counts
+#: at any delay do not need the list (closed form).
+MAX_LISTED_SWITCHES = 10_000
+
+
+def _delay(theta: float, omega: float, k: int) -> float:
+    """``tau_{i,k} = (theta + 2 k pi) / omega`` [s], eq. (24): the one formula for every use."""
+    return (theta + TWO_PI * k) / omega
+
+
+def _delays_up_to(theta: float, omega: float, tau: float) -> int:
+    """``#{k >= 0 : tau_{i,k} <= tau}``, exactly as :func:`_delay` computes ``tau_{i,k}``.
+
+    The floor formula ``floor((tau omega - theta) / 2 pi) + 1`` gives the count up
+    to rounding, then the listed delays decide the last one either way. A delay
+    range far beyond ``2**52`` periods is counted in exact rational arithmetic
+    (the product ``tau omega`` may overflow a float).
+    """
+    if not tau >= _delay(theta, omega, 0):
+        return 0
+    x = (tau * omega - theta) / TWO_PI
+    if not (math.isfinite(x) and x < 2.0**52):
+        # so many periods that no float delay is listed here: exact rationals, no rounding
+        exact = (Fraction(tau) * Fraction(omega) - Fraction(theta)) / Fraction(TWO_PI)
+        return math.floor(exact) + 1
+    k = max(int(math.floor(x)), 0)
+    while _delay(theta, omega, k + 1) <= tau:
+        k += 1
+    while k > 0 and _delay(theta, omega, k) > tau:
+        k -= 1
+    return k + 1
 
 
 @dataclass(frozen=True)
@@ -60,10 +101,14 @@ class Crossing:
         ``F`` (the pair touches the axis without crossing).
     delays : list of float
         ``tau_{i,k} = (theta + 2 k pi) / omega <= tau_max`` [s] (eq. 24).
+        Only the first ones when the analysis cut the list
+        (:attr:`StabilityAnalysis.delays_truncated`); :attr:`delay_count` counts all.
     repeated : bool
         ``omega`` is a repeated root of ``F`` (degenerate).
     q_vanishes : bool
         ``Q(i omega) = P(i omega) = 0``: ``i omega`` is a root for every delay (degenerate).
+    total_delays : int or None
+        Number of delays ``<= tau_max`` when more than are listed (``None``: all listed).
     """
 
     omega: float
@@ -74,6 +119,23 @@ class Crossing:
     delays: list[float]
     repeated: bool = False
     q_vanishes: bool = False
+    total_delays: int | None = None
+
+    @property
+    def delay_count(self) -> int:
+        """Number of critical delays ``tau_{i,k} <= tau_max``, listed or not."""
+        return len(self.delays) if self.total_delays is None else self.total_delays
+
+    @property
+    def first_delay(self) -> float:
+        """``tau_{i,0} = theta / omega`` [s] (eq. 24), whether or not it is <= ``tau_max``."""
+        return _delay(self.theta, self.omega, 0)
+
+    def delays_up_to(self, tau: float) -> int:
+        """``#{k : tau_{i,k} <= tau}`` for any delay ``tau`` [s], closed form (eq. 24)."""
+        if self.q_vanishes:
+            return 0
+        return _delays_up_to(self.theta, self.omega, tau)
 
     @property
     def frequency_hz(self) -> float:
@@ -90,7 +152,7 @@ class Crossing:
         if self.q_vanishes:
             return f"{head}, Q(i omega) = 0: a root for every delay)"
         kind = {1: "destabilising", -1: "stabilising"}.get(self.direction, "touching")
-        n = len(self.delays)
+        n = self.delay_count
         if n == 0:
             delays = "no delay in range"
         elif n == 1:
@@ -100,7 +162,7 @@ class Crossing:
         return f"{head}, theta={self.theta:.5g} rad, {kind}, {delays})"
 
     def to_dict(self) -> dict:
-        return {
+        out = {
             "omega": self.omega,
             "frequency_hz": self.frequency_hz,
             "theta": self.theta,
@@ -111,6 +173,10 @@ class Crossing:
             "repeated": self.repeated,
             "q_vanishes": self.q_vanishes,
         }
+        if self.total_delays is not None:  # only when cut: the recorded outputs keep their keys
+            out["delays_truncated"] = True
+            out["delays_total"] = self.total_delays
+        return out
 
 
 @dataclass(frozen=True)
@@ -149,11 +215,14 @@ class StabilityAnalysis:
     crossings : list of Crossing
         Sorted by ``omega`` descending, as eq. (31).
     switches : list of StabilitySwitch
-        Every crossing event with ``0 <= tau <= tau_max``, in delay order.
+        Every crossing event with ``0 <= tau <= tau_max``, in delay order; only
+        those up to :attr:`listed_up_to` when :attr:`delays_truncated`.
     stable_delay_intervals : list of (float, float)
         Every delay interval [s] within [0, tau_max] where all roots have
         negative real part. Interior endpoints are crossing delays, where a
         pair sits on the imaginary axis (marginal, not asymptotically stable).
+        When :attr:`windows_complete` is False, only those up to
+        :attr:`listed_up_to` (the last one may go on past it).
     critical_delay : float or None
         Smallest delay [s] at which the system is not asymptotically stable
         (0 when tau = 0 is unstable); ``None`` if none up to ``tau_max``.
@@ -163,6 +232,12 @@ class StabilityAnalysis:
         Degenerate cases met (repeated roots of F, Q(i omega) = 0, unstable at tau = 0, ...).
     delay_independent_gain : list of GainInterval or None
         For a gain-scaled ``Q`` (``c_r``), the gain set stable for all delays.
+    listed_up_to : float
+        Delay [s] up to which every switch is listed: ``tau_max``, unless more
+        than :data:`MAX_LISTED_SWITCHES` would be needed.
+    windows_complete : bool
+        Every stable delay interval of [0, tau_max] is listed. True also when
+        the list stops at the delay after which stability cannot return.
     """
 
     tau_max: float
@@ -179,6 +254,17 @@ class StabilityAnalysis:
     gain_name: str = "gain"
     #: The gain's value for this quasi-polynomial (``c_r`` [N*s/m] for the quarter car), if known.
     gain_value: float | None = None
+    listed_up_to: float | None = None
+    windows_complete: bool = True
+
+    def __post_init__(self) -> None:
+        if self.listed_up_to is None:
+            self.listed_up_to = self.tau_max
+
+    @property
+    def delays_truncated(self) -> bool:
+        """The switch list stops before ``tau_max`` (see :attr:`listed_up_to`)."""
+        return self.listed_up_to < self.tau_max
 
     def __repr__(self) -> str:
         parts = []
@@ -199,25 +285,76 @@ class StabilityAnalysis:
             parts.append(f"critical delay {self.critical_delay:.6f} s")
         n = len(self.stable_delay_intervals)
         parts.append(f"{n} stable window{'' if n == 1 else 's'} up to {self.tau_max:g} s")
+        if self.delays_truncated:
+            parts.append(f"switches listed up to {self.listed_up_to:.6g} s")
         return f"StabilityAnalysis({', '.join(parts)})"
 
     def unstable_roots_at(self, tau: float) -> int:
-        """Right-half-plane roots just after delay ``tau`` [s] (at it, if no crossing there)."""
+        """Right-half-plane roots just after delay ``tau`` [s] (at it, if no crossing there).
+
+        Closed form for any delay ``tau >= 0``, listed or not, within ``tau_max`` or
+        beyond: ``n0 + 2 sum_i direction_i #{k : tau_{i,k} <= tau}`` (eq. 24, 30).
+        """
+        tau = _check_delay(tau)
         count = self.unstable_roots_tau0
-        for sw in self.switches:
-            if sw.tau <= tau and not (sw.tau == tau == 0.0):
-                count = sw.unstable_roots_after
+        if tau == 0.0:
+            return count
+        for c in self.crossings:
+            if c.direction:
+                count += 2 * c.direction * c.delays_up_to(tau)
+        if count < 0:
+            raise RuntimeError(
+                f"inconsistent crossing count at tau={tau:.6g} s; please report this parameter set"
+            )
+        return count
+
+    def unstable_roots_at_many(self, taus) -> np.ndarray:
+        """:meth:`unstable_roots_at` for an array of delays [s], vectorised (same ties).
+
+        Returns an int64 array of the shape of ``taus`` (an object array of Python
+        ints where a count does not fit in int64).
+        """
+        t = np.asarray(taus, dtype=float)
+        if not (np.all(np.isfinite(t)) and np.all(t >= 0)):
+            raise ValueError("taus must be finite numbers >= 0 [s]")
+        count = np.full(t.shape, self.unstable_roots_tau0, dtype=np.int64)
+        far = np.zeros(t.shape, dtype=bool)
+        for c in self.crossings:
+            if not c.direction:
+                continue
+            with np.errstate(over="ignore", invalid="ignore"):
+                x = (t * c.omega - c.theta) / TWO_PI
+            far |= ~(x < 2.0**52)
+            k = np.floor(np.where(x < 2.0**52, np.maximum(x, 0.0), 0.0))
+            # the listed delays decide ties, as in _delays_up_to (same float operations)
+            k = np.where((c.theta + TWO_PI * (k + 1.0)) / c.omega <= t, k + 1.0, k)
+            k = np.where((k > 0) & ((c.theta + TWO_PI * k) / c.omega > t), k - 1.0, k)
+            n = np.where(t >= c.theta / c.omega, k + 1.0, 0.0)
+            count += 2 * c.direction * n.astype(np.int64)
+        count = np.where(t == 0.0, self.unstable_roots_tau0, count)
+        if np.any(far):
+            exact = count.astype(object)
+            for i in np.flatnonzero(far.reshape(-1)):
+                exact.reshape(-1)[i] = self.unstable_roots_at(float(t.reshape(-1)[i]))
+            if all(abs(v) < 2**63 for v in exact.reshape(-1)):
+                return exact.astype(np.int64)
+            return exact
+        if np.any(count < 0):
+            raise RuntimeError("inconsistent crossing count; please report this parameter set")
         return count
 
     def is_stable_at(self, tau: float) -> bool:
-        """Asymptotic stability at delay ``tau`` [s], ``0 <= tau <= tau_max``."""
-        if not 0.0 <= tau <= self.tau_max:
-            raise ValueError(f"tau={tau} outside the analysed range [0, {self.tau_max}]")
-        if any(sw.tau == tau for sw in self.switches):
-            return False  # a root pair is on the imaginary axis
+        """Asymptotic stability at delay ``tau`` [s], any ``tau >= 0`` (closed form)."""
+        tau = _check_delay(tau)
+        if any(c.q_vanishes for c in self.crossings):
+            return False  # i omega is a root at every delay
+        for c in self.crossings:
+            k = c.delays_up_to(tau) - 1
+            if k >= 0 and _delay(c.theta, c.omega, k) == tau:
+                return False  # a root pair is on the imaginary axis
         if tau == 0.0:
             return self.tau0_stable
-        return self.unstable_roots_at(tau) == 0 and not any(c.q_vanishes for c in self.crossings)
+        return self.unstable_roots_at(tau) == 0
 
     def to_dict(self) -> dict:
         out = {
@@ -232,6 +369,11 @@ class StabilityAnalysis:
             "stable_delay_intervals": [list(iv) for iv in self.stable_delay_intervals],
             "notes": list(self.notes),
         }
+        if self.delays_truncated:  # only when cut: the recorded outputs keep their keys
+            out["delays_truncated"] = True
+            out["delays_listed_up_to"] = self.listed_up_to
+            out["switch_limit"] = MAX_LISTED_SWITCHES
+            out["stable_windows_complete"] = self.windows_complete
         if self.delay_independent_gain is not None:
             key = f"delay_independent_{self.gain_name}"
             out[key] = [iv.to_list() for iv in self.delay_independent_gain]
@@ -240,8 +382,9 @@ class StabilityAnalysis:
 
 
 def _crossing(
-    qp: QuasiPolynomial, u: float, repeated: bool, dF_du: float, tau_max: float, notes: list[str]
+    qp: QuasiPolynomial, u: float, repeated: bool, dF_du: float, notes: list[str]
 ) -> Crossing:
+    """The crossing at ``omega = sqrt(u)``, its delays not yet listed."""
     omega = math.sqrt(u)
     s = 1j * omega
     P, Q = complex(qp.P(s)), complex(qp.Q(s))
@@ -266,15 +409,67 @@ def _crossing(
         )
     else:
         direction = 1 if dF_du > 0 else -1  # sgn F'(omega) = sgn dF/du for omega > 0, eq. (30)
-    delays = []
-    k = 0
-    while True:
-        t = (theta + TWO_PI * k) / omega  # eq. (24)
-        if t > tau_max:
+    return Crossing(omega, theta, cos_t, sin_t, direction, [], repeated, False)
+
+
+def count_text(n: int) -> str:
+    """An integer for a sentence: exact up to a million, else ``about 2.965e+10``."""
+    if n < 10**6:
+        return str(n)
+    digits = str(n)
+    return f"about {digits[0]}.{digits[1:4]}e+{len(digits) - 1:02d}"
+
+
+def _events_up_to(crossings: list[Crossing], tau: float) -> int:
+    """Critical delays ``<= tau`` of every crossing together (closed form)."""
+    return sum(c.delays_up_to(tau) for c in crossings)
+
+
+def _no_return_delay(crossings: list[Crossing], n0: int) -> float | None:
+    """A delay [s] beyond which at least one root stays in the right half plane.
+
+    With ``N_i(tau) = #{k : tau_{i,k} <= tau}``, ``(tau w_i - theta_i) / 2 pi <=
+    N_i(tau) <= (tau w_i - theta_i) / 2 pi + 1``, so the count ``n0 + 2 sum_i d_i
+    N_i`` exceeds ``n0 + (tau S - sum_+ theta_i + sum_- theta_j) / pi - 2 m_-``
+    with ``S = sum_i d_i w_i`` and ``m_-`` returning crossings. For a retarded
+    system ``F -> +inf``, so simple roots of ``F`` alternate in direction from
+    the highest down (+1 first) and ``S > 0``: the bound is positive for
+    ``tau > (sum_+ theta - sum_- theta + pi (2 m_- - n0)) / S``. ``None`` when
+    no crossing changes the count (only repeated roots of ``F``).
+    """
+    moving = [c for c in crossings if c.direction and not c.q_vanishes]
+    S = math.fsum(c.direction * c.omega for c in moving)
+    if not moving or not S > 0:
+        return None
+    returning = sum(1 for c in moving if c.direction < 0)
+    phase = math.fsum(c.direction * c.theta for c in moving)
+    bound = (phase + math.pi * (2 * returning - n0)) / S
+    return max(bound, 0.0) * (1.0 + 1e-9) + 1e-300  # margin for the rounding of S and theta
+
+
+def _listing_horizon(crossings: list[Crossing], n0: int, tau_max: float) -> tuple[float, bool]:
+    """Delay up to which switches are listed, and whether every stable window is among them.
+
+    All of ``[0, tau_max]`` when that takes at most :data:`MAX_LISTED_SWITCHES`
+    switches (estimated in closed form, before anything is allocated); else up
+    to the delay after which stability cannot return, if that list is short
+    enough; else up to the last delay within the limit (windows beyond it unknown).
+    """
+    if _events_up_to(crossings, tau_max) <= MAX_LISTED_SWITCHES:
+        return tau_max, True
+    last = _no_return_delay(crossings, n0)
+    if last is not None and _events_up_to(crossings, last) <= MAX_LISTED_SWITCHES:
+        return last, True
+    lo, hi = 0.0, tau_max  # largest delay with at most the limit of switches up to it
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if mid in (lo, hi):
             break
-        delays.append(t)
-        k += 1
-    return Crossing(omega, theta, cos_t, sin_t, direction, delays, repeated, False)
+        if _events_up_to(crossings, mid) <= MAX_LISTED_SWITCHES:
+            lo = mid
+        else:
+            hi = mid
+    return lo, False
 
 
 def analyze_delay_stability(qp: QuasiPolynomial, tau_max: float = 1.0) -> StabilityAnalysis:
@@ -285,13 +480,19 @@ def analyze_delay_stability(qp: QuasiPolynomial, tau_max: float = 1.0) -> Stabil
     qp : QuasiPolynomial
         Retarded quasi-polynomial (``deg Q < deg P``).
     tau_max : float
-        Largest delay of interest [s], > 0.
+        Largest delay of interest [s], > 0 and finite (any size: the work is
+        bounded, see :data:`MAX_LISTED_SWITCHES`).
 
     Returns
     -------
     StabilityAnalysis
     """
-    if not (isinstance(tau_max, (int, float)) and math.isfinite(tau_max) and tau_max > 0):
+    if not (
+        isinstance(tau_max, (int, float))
+        and not isinstance(tau_max, bool)
+        and math.isfinite(tau_max)
+        and tau_max > 0
+    ):
         raise ValueError(f"tau_max must be a finite number > 0 [s], got {tau_max!r}")
     if not qp.is_retarded:
         raise ValueError("only retarded quasi-polynomials (deg Q < deg P) are supported")
@@ -314,15 +515,27 @@ def analyze_delay_stability(qp: QuasiPolynomial, tau_max: float = 1.0) -> Stabil
 
     F = qp.crossing_polynomial()
     dF = npoly.polyder(F)
-    crossings: list[Crossing] = []
+    found: list[Crossing] = []
     if qp.has_delay_term:
         for r in real_roots(F, 0.0):
-            crossings.append(
-                _crossing(qp, r.x, r.repeated, float(npoly.polyval(r.x, dF)), tau_max, notes)
-            )
-    crossings.sort(key=lambda c: c.omega, reverse=True)
-    if not crossings:
+            found.append(_crossing(qp, r.x, r.repeated, float(npoly.polyval(r.x, dF)), notes))
+    found.sort(key=lambda c: c.omega, reverse=True)
+    if not found:
         notes.append("F(omega) has no positive root: no stability switch at any delay")
+
+    horizon, windows_complete = _listing_horizon(found, n0, tau_max)
+    truncated = horizon < tau_max
+    crossings: list[Crossing] = []
+    for c in found:
+        listed = c.delays_up_to(horizon)
+        total = c.delays_up_to(tau_max) if truncated else listed
+        crossings.append(
+            replace(
+                c,
+                delays=[_delay(c.theta, c.omega, k) for k in range(listed)],
+                total_delays=total if total != listed else None,
+            )
+        )
 
     events = sorted(
         (t, c.omega, c.direction) for c in crossings if not c.q_vanishes for t in c.delays
@@ -337,13 +550,29 @@ def analyze_delay_stability(qp: QuasiPolynomial, tau_max: float = 1.0) -> Stabil
                 "please report this parameter set"
             )
         switches.append(StabilitySwitch(t, omega, direction, count))
-
-    intervals = _stable_intervals(n0, routh.stable, switches, tau_max)
+    if truncated and windows_complete and count == 0:
+        windows_complete = False  # the no-return bound did not hold: rounding; say so
+    intervals = _stable_intervals(n0, routh.stable, switches, horizon)
+    if truncated:
+        total = _events_up_to(crossings, tau_max)
+        if windows_complete:
+            notes.append(
+                f"{count_text(total)} stability switches up to tau_max = {tau_max:g} s: listed "
+                f"up to {horizon:.6g} s, after which at least one root stays in the right half plane "
+                "(no stable window is missed)"
+            )
+        else:
+            notes.append(
+                f"{count_text(total)} stability switches up to tau_max = {tau_max:g} s: listed "
+                f"up to {horizon:.6g} s only (at most {MAX_LISTED_SWITCHES}); stable windows beyond "
+                "it are not listed"
+            )
     touching = sorted(t for c in crossings if c.direction == 0 for t in c.delays)
     if touching:
         notes.append(
             "marginal delays where a root pair touches the imaginary axis: "
-            + ", ".join(f"{t:.6g}" for t in touching)
+            + ", ".join(f"{t:.6g}" for t in touching[:20])
+            + (f", ... ({len(touching)} listed)" if len(touching) > 20 else "")
             + " s"
         )
     never_stable = any(c.q_vanishes for c in crossings)
@@ -367,7 +596,18 @@ def analyze_delay_stability(qp: QuasiPolynomial, tau_max: float = 1.0) -> Stabil
         delay_independent=delay_independent,
         unstable_roots_tau0=n0,
         notes=notes,
+        listed_up_to=horizon,
+        windows_complete=windows_complete,
     )
+
+
+def _check_delay(tau) -> float:
+    if isinstance(tau, bool) or not isinstance(tau, (int, float, np.floating, np.integer)):
+        raise ValueError(f"tau must be a number >= 0 [s], got {tau!r}")
+    tau = float(tau)
+    if not (math.isfinite(tau) and tau >= 0.0):
+        raise ValueError(f"tau must be a finite number >= 0 [s], got {tau!r}")
+    return tau
 
 
 def _stable_intervals(n0, tau0_stable, switches, tau_max):

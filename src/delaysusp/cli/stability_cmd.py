@@ -39,7 +39,7 @@ def format_report(result: StabilityAnalysis, cr: float) -> str:
             "  tau_i,0 [s]  direction"
         )
         for i, c in enumerate(result.crossings, 1):
-            tau0 = f"{c.delays[0]:.6f}" if c.delays else "> tau_max"
+            tau0 = f"{c.first_delay:.6f}" if c.first_delay <= result.tau_max else "> tau_max"
             direction = {1: "+1 destabilising", -1: "-1 stabilising", 0: "0 touching"}[c.direction]
             lines.append(
                 f"  {i:>8}  {c.omega:13.4f}  {c.frequency_hz:8.4f}  {c.cos_theta:10.4f}"
