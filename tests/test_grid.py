@@ -56,7 +56,8 @@ def test_names_and_aliases(name, canonical):
         ("cr:1:1:3", "START == STOP"),
         ("cr:0:1:1", "COUNT = 1"),
         ("tau:-0.1:0.3:3", ">= 0"),
-        ("k2:0:1000:3", "> 0"),
+        ("k2:0:1000:3", r"suspension_stiffness must be in \[0.01, 1e\+10\] N/m, got 0"),
+        ("cr:0:1e300:3", r"adjustable_damping must be in \[0, 1e\+07\] N\*s/m, got 1e\+300"),
         ("cr:0:1:1000000", "<="),
     ],
 )

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+import re
 from dataclasses import fields
 
 import pytest
@@ -35,14 +37,48 @@ def test_paper_symbols_and_units():
 
 @pytest.mark.parametrize("p", CAR_PARAMETERS, ids=lambda p: p.name)
 def test_ranges_agree_with_the_quarter_car(p):
-    """The table's bound is the one QuarterCar enforces (it keeps its own check for now)."""
-    edge = {p.name: 0.0}
-    if p.positive:
-        with pytest.raises(ValueError, match="> 0"):
-            QuarterCar(**{**PAPER_TABLE2.to_dict(), **edge})
-    else:
-        QuarterCar(**{**PAPER_TABLE2.to_dict(), **edge})
-    assert not p.admits(-1.0) and p.admits(1.0) and p.admits(0.0) is not p.positive
+    """The table's range is the one QuarterCar enforces, both ends included."""
+    base = PAPER_TABLE2.to_dict()
+    for inside in (p.minimum, p.maximum, math.sqrt(max(p.minimum, 1e-3) * p.maximum)):
+        if inside == 0.0 and p.positive:
+            continue
+        assert p.admits(inside)
+        QuarterCar(**{**base, p.name: inside})
+    for outside in (p.minimum * (1 - 1e-9) - 1e-300, p.maximum * (1 + 1e-9)):
+        assert not p.admits(outside)
+        with pytest.raises(ValueError, match=rf"{p.name} must be in \[.*\] {re.escape(p.unit)}"):
+            QuarterCar(**{**base, p.name: outside})
+    assert not p.admits(-1.0) and p.admits(0.0) is not p.positive
+
+
+@pytest.mark.parametrize(
+    ("name", "value", "message"),
+    [
+        ("sprung_mass", 1e308, "sprung_mass must be in [0.001, 1e+07] kg, got 1e+308"),
+        ("unsprung_mass", 1e-300, "unsprung_mass must be in [0.001, 1e+07] kg, got 1e-300"),
+        ("adjustable_damping", 1e300, "adjustable_damping must be in [0, 1e+07] N*s/m, got 1e+300"),
+        ("tire_stiffness", 0.0, "tire_stiffness must be in [0.01, 1e+10] N/m, got 0"),
+    ],
+)
+def test_extreme_values_are_refused_with_the_range(name, value, message):
+    """Issue 11: finite but extreme values overflowed inside the analysis (tracebacks)."""
+    with pytest.raises(ValueError) as info:
+        QuarterCar(**{**PAPER_TABLE2.to_dict(), name: value})
+    assert str(info.value) == message
+
+
+def test_every_law_parameter_has_a_finite_range():
+    for p in LAW_PARAMETERS:
+        assert p.minimum == 0.0 and math.isfinite(p.maximum)
+    assert (
+        parameter("alpha").maximum == 1.0 and parameter("gain").range_text == "in [0, 1e+07] N*s/m"
+    )
+
+
+def test_docstring_ranges_are_the_tables():
+    doc = " ".join(QuarterCar.__doc__.split())
+    for p in CAR_PARAMETERS:
+        assert f"``{p.symbol}`` [{p.unit}], {p.bound}" in doc, p.name
 
 
 @pytest.mark.parametrize(

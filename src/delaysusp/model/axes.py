@@ -115,8 +115,8 @@ def parse_axis(spec: str, *, control: bool = False) -> Axis:
     ValueError
         Wrong number of fields, unknown parameter, non-numeric or non-finite
         bounds, COUNT not an integer >= 1 (or > 100000), START == STOP with
-        COUNT > 1, or values outside the parameter's physical range
-        (masses and stiffnesses > 0, dampings and tau >= 0).
+        COUNT > 1, or an end outside the parameter's allowed range
+        (:mod:`delaysusp.model.parameters`; tau >= 0).
     """
     if not isinstance(spec, str):
         raise ValueError(f"axis must be a string NAME:START:STOP:COUNT, got {spec!r}")
@@ -145,6 +145,7 @@ def parse_axis(spec: str, *, control: bool = False) -> Axis:
     if count == 1 and start != stop:
         raise ValueError(f"axis {spec!r}: COUNT = 1 needs START == STOP")
     par = parameter(canonical)
-    if not par.admits(min(start, stop)):
-        raise ValueError(f"axis {spec!r}: {canonical} must be {par.bound} [{par.unit}]")
+    for end in (start, stop):
+        if not par.admits(end):
+            raise ValueError(f"axis {spec!r}: {canonical} must be {par.range_text}, got {end:g}")
     return Axis(name=name, parameter=canonical, start=start, stop=stop, count=count)

@@ -2,7 +2,8 @@
 
 Every place that names a parameter takes it from here: the CLI's model flags
 (``--sprung-mass``, ``--cr``), the ``[model]`` table of a config file
-(``m2 = 350``), grid axes (``k2:15000:40000:101``) and their units. Symbols
+(``m2 = 350``), grid axes (``k2:15000:40000:101``), their units and their
+allowed ranges (``sprung_mass must be in [0.001, 1e+07] kg``). Symbols
 are those of eq. (1) and Table 2 of Wang, Luo & Zhang (2023).
 
 :class:`~delaysusp.model.quarter_car.QuarterCar` has one field per entry of
@@ -15,7 +16,10 @@ with ``control=True``.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
+
+import numpy as np
 
 __all__ = [
     "Parameter",
@@ -47,9 +51,12 @@ class Parameter:
     description : str
         Words for help texts (``body mass``).
     positive : bool
-        ``True``: must be > 0; ``False``: must be >= 0.
+        ``True``: must be > 0; ``False``: may be 0.
     aliases : tuple of str
         Other accepted names, lower case (``m2``; ``cr`` and ``c_r``).
+    minimum, maximum : float
+        Allowed range [unit], both ends included (``maximum`` may be ``inf``);
+        the comment above :data:`CAR_PARAMETERS` says why these values.
     """
 
     name: str
@@ -58,26 +65,73 @@ class Parameter:
     description: str
     positive: bool
     aliases: tuple[str, ...] = ()
+    minimum: float = 0.0
+    maximum: float = math.inf
 
     @property
     def bound(self) -> str:
-        """The allowed range as text: ``> 0`` or ``>= 0``."""
-        return "> 0" if self.positive else ">= 0"
+        """The allowed range as text, without unit: ``in [0.001, 1e+07]``, ``>= 0`` or ``> 0``."""
+        if math.isinf(self.maximum):
+            if self.minimum == 0.0:
+                return "> 0" if self.positive else ">= 0"
+            return f">= {self.minimum:g}"
+        return f"in [{self.minimum:g}, {self.maximum:g}]"
+
+    @property
+    def range_text(self) -> str:
+        """The allowed range with unit, for help texts and errors: ``in [0.001, 1e+07] kg``."""
+        return self.bound if self.unit == "1" else f"{self.bound} {self.unit}"
 
     def admits(self, value: float) -> bool:
         """``value`` is in the allowed range (finiteness is the caller's check)."""
-        return value > 0 if self.positive else value >= 0
+        if self.positive and not value > 0:
+            return False
+        return self.minimum <= value <= self.maximum
 
+    def check(self, value) -> float:
+        """``value`` as a float if it is a finite number in range, else ``ValueError``.
+
+        The message names the parameter and states the range with its unit:
+        ``sprung_mass must be in [0.001, 1e+07] kg, got 1e+308``.
+        """
+        if isinstance(value, bool) or not isinstance(value, (int, float, np.number)):
+            raise ValueError(f"{self.name} must be a number, got {value!r}")
+        value = float(value)
+        if not math.isfinite(value):
+            raise ValueError(f"{self.name} must be finite, got {value!r}")
+        if not self.admits(value):
+            raise ValueError(f"{self.name} must be {self.range_text}, got {value:g}")
+        return value
+
+
+# Ranges: a few decades beyond every suspension the model describes, from a bench model of
+# grams to a 10 000 t corner, a tire from 0.01 N/m to rigid: no real car is refused. Inside
+# them every product the analysis forms stays far inside the float range (the coefficients
+# of F, eq. 21, grow like (m1 m2 k1 k2)^2, at most ~1e68), where 1e308 or 1e-300 overflow or
+# divide by zero. Dampings may be 0 (the undamped car is a limit the paper discusses).
+_MASS = {"minimum": 1e-3, "maximum": 1e7}
+_STIFFNESS = {"minimum": 1e-2, "maximum": 1e10}
+_DAMPING = {"minimum": 0.0, "maximum": 1e7}
 
 #: The quarter car of eq. (1), in the order of QuarterCar's fields.
 CAR_PARAMETERS: tuple[Parameter, ...] = (
-    Parameter("sprung_mass", "m2", "kg", "body mass", True, ("m2",)),
-    Parameter("unsprung_mass", "m1", "kg", "wheel mass", True, ("m1",)),
-    Parameter("suspension_stiffness", "k2", "N/m", "suspension spring rate", True, ("k2",)),
-    Parameter("tire_stiffness", "k1", "N/m", "tire stiffness", True, ("k1",)),
-    Parameter("base_damping", "c2", "N*s/m", "instantaneous base damping", False, ("c2",)),
+    Parameter("sprung_mass", "m2", "kg", "body mass", True, ("m2",), **_MASS),
+    Parameter("unsprung_mass", "m1", "kg", "wheel mass", True, ("m1",), **_MASS),
     Parameter(
-        "adjustable_damping", "c_r", "N*s/m", "adjustable (delayed) damping", False, ("cr", "c_r")
+        "suspension_stiffness", "k2", "N/m", "suspension spring rate", True, ("k2",), **_STIFFNESS
+    ),
+    Parameter("tire_stiffness", "k1", "N/m", "tire stiffness", True, ("k1",), **_STIFFNESS),
+    Parameter(
+        "base_damping", "c2", "N*s/m", "instantaneous base damping", False, ("c2",), **_DAMPING
+    ),
+    Parameter(
+        "adjustable_damping",
+        "c_r",
+        "N*s/m",
+        "adjustable (delayed) damping",
+        False,
+        ("cr", "c_r"),
+        **_DAMPING,
     ),
 )
 CAR_PARAMETER_NAMES: tuple[str, ...] = tuple(p.name for p in CAR_PARAMETERS)
@@ -86,13 +140,14 @@ CAR_PARAMETER_NAMES: tuple[str, ...] = tuple(p.name for p in CAR_PARAMETERS)
 DELAY = Parameter("tau", "tau", "s", "damper delay", False, ("delay",))
 
 #: Parameters of the control laws (:mod:`delaysusp.model.control_laws`); each law checks its own.
+#: Gains and damper limits share the dampings' range (they set the same damper's force).
 LAW_PARAMETERS: tuple[Parameter, ...] = (
-    Parameter("gain", "G", "N*s/m", "the law's gain", False),
-    Parameter("sky_gain", "c_sky", "N*s/m", "skyhook gain", False, ("csky",)),
-    Parameter("ground_gain", "c_gnd", "N*s/m", "groundhook gain", False, ("cgnd",)),
-    Parameter("alpha", "alpha", "1", "hybrid skyhook share", False),
-    Parameter("c_min", "c_min", "N*s/m", "damper minimum damping", False, ("cmin",)),
-    Parameter("c_max", "c_max", "N*s/m", "damper maximum damping", False, ("cmax",)),
+    Parameter("gain", "G", "N*s/m", "the law's gain", False, **_DAMPING),
+    Parameter("sky_gain", "c_sky", "N*s/m", "skyhook gain", False, ("csky",), **_DAMPING),
+    Parameter("ground_gain", "c_gnd", "N*s/m", "groundhook gain", False, ("cgnd",), **_DAMPING),
+    Parameter("alpha", "alpha", "1", "hybrid skyhook share", False, maximum=1.0),
+    Parameter("c_min", "c_min", "N*s/m", "damper minimum damping", False, ("cmin",), **_DAMPING),
+    Parameter("c_max", "c_max", "N*s/m", "damper maximum damping", False, ("cmax",), **_DAMPING),
 )
 
 _MODEL = (DELAY, *CAR_PARAMETERS)

@@ -19,7 +19,6 @@ References
 
 from __future__ import annotations
 
-import math
 from dataclasses import asdict, dataclass, fields, replace
 
 import numpy as np
@@ -54,17 +53,17 @@ class QuarterCar:
     Parameters
     ----------
     sprung_mass : float
-        Body mass ``m2`` [kg], > 0.
+        Body mass ``m2`` [kg], in [0.001, 1e+07].
     unsprung_mass : float
-        Wheel mass ``m1`` [kg], > 0.
+        Wheel mass ``m1`` [kg], in [0.001, 1e+07].
     suspension_stiffness : float
-        Suspension spring rate ``k2`` [N/m], > 0.
+        Suspension spring rate ``k2`` [N/m], in [0.01, 1e+10].
     tire_stiffness : float
-        Tire vertical stiffness ``k1`` [N/m], > 0.
+        Tire vertical stiffness ``k1`` [N/m], in [0.01, 1e+10].
     base_damping : float
-        Instantaneous (undelayed) damping ``c2`` [N*s/m], >= 0.
+        Instantaneous (undelayed) damping ``c2`` [N*s/m], in [0, 1e+07].
     adjustable_damping : float
-        Adjustable damping ``c_r`` [N*s/m], >= 0, whose force acts with delay
+        Adjustable damping ``c_r`` [N*s/m], in [0, 1e+07], whose force acts with delay
         ``tau``. Default 0: no delayed damper, the passive car of ``c2`` alone.
         The paper's car, :data:`PAPER_TABLE2` and :meth:`paper`, and every CLI
         command default to ``c_r = 800`` N*s/m, the first case of section 4 of [1]_.
@@ -72,7 +71,9 @@ class QuarterCar:
     Raises
     ------
     ValueError
-        If a parameter is not a finite number in its allowed range.
+        If a parameter is not a finite number in its allowed range (the table
+        :data:`~delaysusp.model.parameters.CAR_PARAMETERS` holds the ranges and
+        says why; the message states the range and unit).
 
     Examples
     --------
@@ -91,16 +92,7 @@ class QuarterCar:
 
     def __post_init__(self) -> None:
         for f in fields(self):
-            value = getattr(self, f.name)
-            if isinstance(value, bool) or not isinstance(value, (int, float, np.number)):
-                raise ValueError(f"{f.name} must be a number, got {value!r}")
-            value = float(value)
-            if not math.isfinite(value):
-                raise ValueError(f"{f.name} must be finite, got {value!r}")
-            parameter = _RANGES[f.name]
-            if not parameter.admits(value):
-                raise ValueError(f"{f.name} must be {parameter.bound}, got {value!r}")
-            object.__setattr__(self, f.name, value)
+            object.__setattr__(self, f.name, _RANGES[f.name].check(getattr(self, f.name)))
 
     @classmethod
     def paper(cls, adjustable_damping: float = 800.0) -> QuarterCar:
