@@ -13,9 +13,16 @@ from scipy.special import lambertw
 
 from delaysusp import PAPER_TABLE2, LinearDDE, quarter_car_dde
 from delaysusp.analysis.collocation import backward_error, collocation_matrix
-from delaysusp.analysis.locus import root_locus
+from delaysusp.analysis.locus import MAX_LOCUS_WORK, locus_work, root_locus
 from delaysusp.analysis.quasipoly import quarter_car_quasi_polynomial
-from delaysusp.analysis.roots import characteristic_roots, count_unstable_roots, rhp_radius
+from delaysusp.analysis.roots import (
+    characteristic_roots,
+    count_unstable_roots,
+    max_resolved_delay,
+    resolvable,
+    rhp_radius,
+    spectral_unstable_count,
+)
 from delaysusp.analysis.stability import quarter_car_stability
 
 from ._strategies import quarter_cars
@@ -215,3 +222,62 @@ def test_roots_match_qpmr(cr, tau):
         assert np.min(np.abs(ours - r)) < 1e-6 * abs(r)
     for r in ours:
         assert np.min(np.abs(ref - r)) < 1e-6 * abs(r)
+
+
+# --- issue 11: long delays -----------------------------------------------------------------
+
+
+@pytest.mark.parametrize("tau", [0.3, 1.0, 5.0])
+def test_roots_at_long_delays_agree_with_the_exact_count(tau):
+    """The rightmost roots at long delays: every one the exact count puts in the right
+    half plane is there (6 asked for; at 5 s there are 38), or the method says it cannot."""
+    dde = quarter_car_dde(CAR_1300)
+    exact = quarter_car_stability(CAR_1300, tau).unstable_roots_at(tau)
+    res = characteristic_roots(dde, tau, 6)
+    assert res.converged and res.consistent_with(exact)
+    assert res.unstable_count == min(exact, 2 * 6) or res.roots[-1].real > 0
+    assert not res.consistent_with(exact + 2) or res.roots[-1].real > 0
+    # all roots in the right half plane: counted, or refused (no count it cannot stand behind)
+    count = spectral_unstable_count(dde, tau)
+    assert count == exact or (count is None and not resolvable(dde, tau, re_min=-1.0))
+    if tau <= 1.0:
+        assert count == exact
+
+
+def test_the_spectral_count_can_contradict_and_is_caught():
+    """Before: at tau = 100 s, 320 nodes gave a spectral abscissa of -0.005 ('asymptotically
+    stable') where the exact analysis counts 738 unstable roots. The check sees it."""
+    dde = quarter_car_dde(CAR_1300)
+    exact = quarter_car_stability(CAR_1300, 100.0).unstable_roots_at(100.0)
+    assert exact == 738
+    assert not resolvable(dde, 100.0)
+    assert max_resolved_delay(dde) == pytest.approx(5.17, abs=0.01)
+    with pytest.warns(RuntimeWarning, match="still moving"):
+        res = characteristic_roots(dde, 100.0, 6, max_nodes=60)  # cheap stand-in for 320
+    assert not res.consistent_with(exact)
+
+
+def test_newton_keeps_each_start_on_its_own_root():
+    """A start whose M(s) becomes exactly singular is a root: it must stay, not be thrown
+    onto a neighbour by a least-squares step (tau = 0.06 s lost all six roots that way)."""
+    res = characteristic_roots(quarter_car_dde(CAR_1300), 0.06, 6)
+    assert res.converged and np.all(res.newton_converged) and res.notes == []
+    assert len({round(r.imag, 6) for r in res.roots}) == 6
+
+
+def test_locus_refuses_beyond_reach_and_too_much_work():
+    dde = quarter_car_dde(CAR_1300)
+    with pytest.raises(ValueError, match="delays up to 5.17 s can be resolved"):
+        root_locus(dde, np.linspace(0, 100, 50))
+    with pytest.raises(ValueError, match=r"more than the limit 100: use at most about \d+ delays"):
+        root_locus(dde, np.linspace(0, 5, 1000))
+    assert locus_work(dde, np.linspace(0, 5, 1000)) > MAX_LOCUS_WORK
+
+
+def test_locus_flags_points_that_contradict_the_exact_count():
+    taus = np.linspace(0.02, 0.03, 3)
+    exact = quarter_car_stability(CAR_1300, 0.03).unstable_roots_at_many(taus)
+    locus = root_locus(quarter_car_dde(CAR_1300), taus, 2, exact_unstable_roots=exact)
+    assert locus.resolved.all() and locus.to_dict()["exact_unstable_roots"] == exact.tolist()
+    wrong = root_locus(quarter_car_dde(CAR_1300), taus, 2, exact_unstable_roots=exact + 4)
+    assert not wrong.resolved.any() and "not resolved at 3 of 3" in repr(wrong)

@@ -116,6 +116,18 @@ def backward_error(dde: LinearDDE, s, tau: float) -> np.ndarray:
     return smin / np.where(scale > 0, scale, 1.0)
 
 
+def _trace_or_inf(m: np.ndarray, dm: np.ndarray) -> complex:
+    """``tr(m^-1 dm)``; ``inf`` for an exactly singular ``m``: its ``s`` is a root already.
+
+    (A least-squares "solution" there has a small trace, and ``1 / tr`` would
+    throw that start onto another root.)
+    """
+    try:
+        return complex(np.trace(np.linalg.solve(m, dm)))
+    except np.linalg.LinAlgError:
+        return complex(np.inf)
+
+
 def newton_refine(
     dde: LinearDDE, s0, tau: float, *, maxiter: int = _NEWTON_MAXITER
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -141,10 +153,9 @@ def newton_refine(
         sa = s[active]
         M, dM = _char_matrices(dde, sa, tau)
         try:
-            X = np.linalg.solve(M, dM)
-        except np.linalg.LinAlgError:  # exactly singular: sa is a root already
-            X = np.stack([np.linalg.lstsq(m, d, rcond=None)[0] for m, d in zip(M, dM, strict=True)])
-        tr = np.trace(X, axis1=1, axis2=2)
+            tr = np.trace(np.linalg.solve(M, dM), axis1=1, axis2=2)
+        except np.linalg.LinAlgError:
+            tr = np.array([_trace_or_inf(m, d) for m, d in zip(M, dM, strict=True)])
         with np.errstate(divide="ignore", invalid="ignore"):
             step = np.where(np.abs(tr) > 0, 1.0 / tr, 0.0)
         step = np.where(np.isfinite(step), step, 0.0)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -10,9 +11,16 @@ from scipy.optimize import linear_sum_assignment
 from .._util.progress import ProgressCallback, track
 from ..model.dde import LinearDDE
 from .quasipoly import QuasiPolynomial
-from .roots import characteristic_roots
+from .roots import MAX_NODES, characteristic_roots, max_resolved_delay, required_nodes, resolvable
 
-__all__ = ["RootLocus", "root_locus"]
+__all__ = ["RootLocus", "root_locus", "locus_work", "MAX_LOCUS_WORK"]
+
+#: Most work a locus may take, in discretisations of the largest size (``MAX_NODES``
+#: Chebyshev nodes: one eigenvalue problem of order ``n (MAX_NODES + 1)``, about 2 s on
+#: one core for the quarter car); :func:`locus_work` estimates it before anything runs.
+MAX_LOCUS_WORK = 100.0
+#: Fixed cost of one delay (Newton, residuals, assignment), in the same unit.
+_POINT_WORK = 0.01
 
 
 @dataclass(frozen=True)
@@ -33,6 +41,12 @@ class RootLocus:
     nodes : ndarray of int, shape (T,)
         Discretization size used at each delay.
     converged : ndarray of bool, shape (T,)
+    exact_unstable_roots : ndarray of int or None, shape (T,)
+        Roots with ``Re s > 0`` at each delay from the exact crossing analysis,
+        when given to :func:`root_locus`.
+    resolved : ndarray of bool, shape (T,)
+        Converged and, where the exact count is known, consistent with it
+        (:meth:`~delaysusp.analysis.roots.CharacteristicRoots.consistent_with`).
     """
 
     taus: np.ndarray
@@ -41,6 +55,12 @@ class RootLocus:
     max_residual: np.ndarray
     nodes: np.ndarray
     converged: np.ndarray
+    exact_unstable_roots: np.ndarray | None = None
+    resolved: np.ndarray | None = None
+
+    def __post_init__(self) -> None:
+        if self.resolved is None:
+            object.__setattr__(self, "resolved", np.asarray(self.converged, dtype=bool).copy())
 
     def __repr__(self) -> str:
         t, a = self.taus, self.spectral_abscissa
@@ -55,8 +75,8 @@ class RootLocus:
             parts.append(f"crosses 0 near tau = {shown} s")
         else:
             parts.append("no sign change")
-        if not np.all(self.converged):
-            parts.append(f"not converged at {int(np.sum(~self.converged))} of {t.size} delays")
+        if not np.all(self.resolved):
+            parts.append(f"not resolved at {int(np.sum(~self.resolved))} of {t.size} delays")
         return f"RootLocus({', '.join(parts)})"
 
     def plot(self, ax=None, **kwargs):
@@ -89,7 +109,30 @@ class RootLocus:
             "max_residual": self.max_residual.tolist(),
             "nodes": self.nodes.tolist(),
             "converged": self.converged.tolist(),
+            "resolved": self.resolved.tolist(),
+            "exact_unstable_roots": (
+                None if self.exact_unstable_roots is None else self.exact_unstable_roots.tolist()
+            ),
         }
+
+
+def locus_work(system: LinearDDE | QuasiPolynomial, taus) -> float:
+    """Estimated work of :func:`root_locus` over ``taus``, in discretisations of ``MAX_NODES``.
+
+    Each delay starts from :func:`~delaysusp.analysis.roots.required_nodes` and
+    is checked against a finer discretization (half as many nodes again); an
+    eigenvalue problem costs the cube of its order. Computed before any matrix
+    is built.
+    """
+    taus = np.asarray(taus, dtype=float).reshape(-1)
+    if taus.size == 0:
+        return 0.0
+    # the node count grows linearly in tau: two evaluations give it on the whole axis
+    lo, hi = float(taus.min()), float(taus.max())
+    n_lo, n_hi = required_nodes(system, lo), required_nodes(system, hi)
+    slope = (n_hi - n_lo) / (hi - lo) if hi > lo else 0.0
+    nodes = np.minimum(1.5 * (n_lo + slope * (taus - lo)), MAX_NODES)
+    return float(np.sum((nodes / MAX_NODES) ** 3) + _POINT_WORK * taus.size)
 
 
 def root_locus(
@@ -97,6 +140,7 @@ def root_locus(
     taus,
     count: int = 4,
     *,
+    exact_unstable_roots=None,
     progress: ProgressCallback | None = None,
 ) -> RootLocus:
     """Track the ``count`` rightmost roots (``Im >= 0``) over the delays ``taus``.
@@ -108,27 +152,64 @@ def root_locus(
         Delays [s], >= 0, in the order to track.
     count : int
         Roots per delay.
+    exact_unstable_roots : array_like of int, optional
+        Roots with ``Re s > 0`` at each delay from the exact crossing analysis
+        (:meth:`~delaysusp.analysis.stability.StabilityAnalysis.unstable_roots_at`):
+        each delay whose spectral roots contradict it is flagged as not resolved.
     progress : callable, optional
         ``progress(done, total)`` after each delay.
 
     Returns
     -------
     RootLocus
+
+    Raises
+    ------
+    ValueError
+        Before any computation, when a delay is beyond the spectral method's
+        reach (:func:`~delaysusp.analysis.roots.max_resolved_delay`) or the
+        locus would take more than :data:`MAX_LOCUS_WORK` (:func:`locus_work`);
+        the message states the limit.
     """
     taus = np.asarray(taus, dtype=float).reshape(-1)
     if taus.size == 0:
         raise ValueError("taus must not be empty")
+    if not np.all(np.isfinite(taus)) or np.any(taus < 0):
+        raise ValueError("taus must be finite and >= 0 [s]")
     T = taus.size
+    far = float(taus.max())
+    if not resolvable(system, far):
+        raise ValueError(
+            f"the roots at tau = {far:g} s need about {required_nodes(system, far):.4g} "
+            f"Chebyshev nodes and a finer check, more than the limit of {MAX_NODES}: delays up to "
+            f"{max_resolved_delay(system):.4g} s can be resolved"
+        )
+    work = locus_work(system, taus)
+    if work > MAX_LOCUS_WORK:
+        most = int(T * MAX_LOCUS_WORK / work)
+        raise ValueError(
+            f"a locus over {T} delays up to {far:g} s takes about {work:.3g} units of work "
+            f"(one unit: a discretisation with {MAX_NODES} nodes), more than the limit "
+            f"{MAX_LOCUS_WORK:g}: use at most about {max(most, 1)} delays"
+        )
+    exact = None
+    if exact_unstable_roots is not None:
+        exact = np.asarray(exact_unstable_roots, dtype=np.int64).reshape(-1)
+        if exact.size != T:
+            raise ValueError(f"exact_unstable_roots has {exact.size} entries for {T} delays")
     roots = np.full((T, count), np.nan + 0j)
     abscissa = np.empty(T)
     resid = np.empty(T)
     nodes = np.empty(T, dtype=int)
     conv = np.empty(T, dtype=bool)
+    resolved = np.empty(T, dtype=bool)
     it = range(T)
     it = track(it, progress, total=T)
     prev = None
     for k in it:
-        r = characteristic_roots(system, float(taus[k]), count)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)  # flagged in `converged`
+            r = characteristic_roots(system, float(taus[k]), count)
         row = np.full(count, np.nan + 0j)
         row[: len(r.roots)] = r.roots
         if prev is not None:
@@ -143,4 +224,5 @@ def root_locus(
         resid[k] = float(np.max(r.residuals, initial=0.0))
         nodes[k] = r.nodes
         conv[k] = r.converged
-    return RootLocus(taus, roots, abscissa, resid, nodes, conv)
+        resolved[k] = r.converged if exact is None else r.consistent_with(int(exact[k]))
+    return RootLocus(taus, roots, abscissa, resid, nodes, conv, exact, resolved)

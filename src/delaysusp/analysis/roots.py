@@ -17,7 +17,8 @@ Two stages, as TRACE-DDE and DDE-BIFTOOL do it [1]_ [2]_:
    ``s <- s - 1 / tr(M(s)^{-1} M'(s))``, ``M' = I + tau B exp(-s tau)``.
 
 The discretization size ``N`` is chosen from the scale of the wanted roots
-and then *checked*: ``N`` grows until the wanted eigenvalues agree with those
+(:func:`required_nodes`, known before any matrix is built, so a delay beyond
+the method's reach is refused at no cost: :func:`max_resolved_delay`) and then *checked*: ``N`` grows until the wanted eigenvalues agree with those
 of a finer discretization (roots with large ``|Im s| tau`` need more nodes).
 The residual reported for every root is the normwise backward error of the
 nonlinear eigenproblem [3]_,
@@ -58,6 +59,10 @@ __all__ = [
     "characteristic_roots",
     "rhp_radius",
     "count_unstable_roots",
+    "spectral_unstable_count",
+    "required_nodes",
+    "max_resolved_delay",
+    "resolvable",
     "dde_from_quasi_polynomial",
     "MAX_NODES",
 ]
@@ -65,6 +70,7 @@ __all__ = [
 #: Largest discretization size tried before giving up (matrix of size n (N + 1)).
 MAX_NODES = 320
 _EIG_RTOL = 1e-5  # agreement of wanted eigenvalues between two discretizations
+_AXIS_RTOL = 1e-8  # |Re s| below this (relative to |s| + 1) is on the imaginary axis to round-off
 
 
 # ---------------------------------------------------------------------------
@@ -119,10 +125,82 @@ def rhp_radius(dde: LinearDDE) -> float:
     return float(np.linalg.norm(Tinv @ dde.A @ T, 2) + np.linalg.norm(Tinv @ dde.B @ T, 2))
 
 
-def _initial_nodes(scale: float, tau: float) -> int:
+def _nodes_for(scale: float, tau: float) -> float:
     # e^{lambda theta} on [-tau, 0] has Chebyshev bandwidth |lambda| tau / 2; about
     # 12 more modes reach round-off (Trefethen, Approximation Theory, ch. 8).
-    return int(min(MAX_NODES, max(10, math.ceil(0.6 * scale * tau) + 12)))
+    return max(10.0, math.ceil(0.6 * scale * tau) + 12.0)
+
+
+def _initial_nodes(scale: float, tau: float, max_nodes: int = MAX_NODES) -> int:
+    return int(min(max_nodes, _nodes_for(scale, tau)))
+
+
+def _root_scale(dde: LinearDDE, tau: float, re_min: float | None) -> float:
+    """Modulus [1/s] of the wanted roots that sets the discretization size."""
+    scale = max(
+        float(np.max(np.abs(np.linalg.eigvals(dde.A + dde.B)), initial=0.0)),
+        float(np.max(np.abs(np.linalg.eigvals(dde.A)), initial=0.0)),
+        1.0 / tau,
+    )
+    if re_min is not None:
+        # roots with Re s >= re_min lie where |P| <= |Q| e^{-re_min tau}; use the
+        # RHP disc as the scale (the wanted set is checked anyway)
+        scale = max(scale, rhp_radius(dde))
+    return scale
+
+
+def required_nodes(
+    system: LinearDDE | QuasiPolynomial, tau: float, *, re_min: float | None = None
+) -> float:
+    """Chebyshev nodes ``N`` :func:`characteristic_roots` starts from at delay ``tau`` [s].
+
+    ``0.6 |s| tau + 12`` for the scale ``|s|`` of the wanted roots (the
+    rightmost ones; with ``re_min``, every root in the disc of
+    :func:`rhp_radius`). Computed from ``A`` and ``B`` alone, before any
+    matrix of size ``n (N + 1)`` is built; 0 when no discretization is needed
+    (``tau = 0`` or no delayed term). A float: it may exceed any array size.
+    """
+    dde = system if isinstance(system, LinearDDE) else dde_from_quasi_polynomial(system)
+    if tau == 0.0 or not np.any(dde.B):
+        return 0.0
+    return _nodes_for(_root_scale(dde, float(tau), re_min), float(tau))
+
+
+#: The starting size may be at most this share of ``max_nodes``: the finer
+#: discretization that checks it must be clearly finer (here by >= 18 %).
+_CHECK_SHARE = 0.85
+
+
+def resolvable(
+    system: LinearDDE | QuasiPolynomial,
+    tau: float,
+    *,
+    re_min: float | None = None,
+    max_nodes: int = MAX_NODES,
+) -> bool:
+    """:func:`characteristic_roots` can resolve the roots at ``tau`` within ``max_nodes``.
+
+    The starting size (:func:`required_nodes`) leaves room for a clearly finer
+    discretization to check it. Nothing is discretised to decide this.
+    """
+    return required_nodes(system, tau, re_min=re_min) <= _CHECK_SHARE * max_nodes
+
+
+def max_resolved_delay(
+    system: LinearDDE | QuasiPolynomial,
+    *,
+    re_min: float | None = None,
+    max_nodes: int = MAX_NODES,
+) -> float:
+    """Largest delay [s] that is :func:`resolvable` (``inf`` without a delayed term)."""
+    dde = system if isinstance(system, LinearDDE) else dde_from_quasi_polynomial(system)
+    if not np.any(dde.B):
+        return math.inf
+    # 0.6 scale tau + 12 <= share * max_nodes, the scale taken at tau >= 1 / scale
+    # (the 1 / tau term of the scale only matters far below this bound)
+    scale = max(_root_scale(dde, math.inf, re_min), 1e-300)
+    budget = _CHECK_SHARE * max_nodes - 13.0  # the ceil of 0.6 scale tau may add 1
+    return max(budget, 0.0) / (0.6 * scale)
 
 
 # ---------------------------------------------------------------------------
@@ -224,6 +302,28 @@ class CharacteristicRoots:
     def unstable_count(self) -> int:
         """Roots (with conjugates) among :attr:`roots` with ``Re s > 0``."""
         return int(self.multiplicity[self.roots.real > 0].sum())
+
+    def consistent_with(self, unstable: int) -> bool:
+        """The roots agree with an exact count of roots with ``Re s > 0`` (conjugates included).
+
+        The crossing analysis knows that count at every delay
+        (:meth:`~delaysusp.analysis.stability.StabilityAnalysis.unstable_roots_at`);
+        a spectral result that contradicts it is not resolved. A root within
+        round-off of the imaginary axis (``|Re s| <= 1e-8 (|s| + 1)``) may count
+        either way; when every root given is in the right half plane, the exact
+        count may be larger (more unstable roots than were asked for). An
+        unconverged result is never consistent.
+        """
+        if not self.converged:
+            return False
+        tol = _AXIS_RTOL * (np.abs(self.roots) + 1.0)
+        mult = self.multiplicity
+        strict = int(mult[self.roots.real > tol].sum())
+        loose = int(mult[self.roots.real >= -tol].sum())
+        if strict <= unstable <= loose:
+            return True
+        every_root_unstable = len(self.roots) > 0 and bool(np.all(self.roots.real >= -tol))
+        return every_root_unstable and unstable >= strict
 
     def to_dict(self) -> dict:
         """JSON-ready dict: ``roots`` as ``{"re", "im"}``, ``spectral_abscissa`` and details."""
@@ -350,22 +450,14 @@ def characteristic_roots(
         wanted = _select(ev, count, re_min)
         used, converged = 0, True
     else:
-        scale = max(
-            float(np.max(np.abs(np.linalg.eigvals(dde.A + dde.B)), initial=0.0)),
-            float(np.max(np.abs(np.linalg.eigvals(dde.A)), initial=0.0)),
-            1.0 / tau_eff,
-        )
-        if re_min is not None:
-            # roots with Re s >= re_min lie where |P| <= |Q| e^{-re_min tau}; use the
-            # RHP disc as the scale (the wanted set is checked below anyway)
-            scale = max(scale, rhp_radius(dde))
+        scale = _root_scale(dde, tau_eff, re_min)
         if nodes is not None:
             used = int(nodes)
             wanted = _select(_eigvals(dde, tau_eff, used), count, re_min)
             converged = True
             notes.append(f"fixed discretization N = {used}, not checked")
         else:
-            used = _initial_nodes(scale, tau_eff)
+            used = _initial_nodes(scale, tau_eff, max_nodes)
             ev = _eigvals(dde, tau_eff, used)
             converged = False
             while True:
@@ -426,6 +518,11 @@ def _distinct(s: np.ndarray) -> np.ndarray:
     return np.array(keep, dtype=int)
 
 
+def _unstable_roots(dde: LinearDDE, tau: float, max_nodes: int) -> CharacteristicRoots:
+    margin = 1e-6 * max(1.0, 1.0 / tau) if tau > 0 else 1e-6
+    return characteristic_roots(dde, tau, count=1, re_min=-margin, max_nodes=max_nodes)
+
+
 def count_unstable_roots(
     system: LinearDDE | QuasiPolynomial, tau: float, *, max_nodes: int = MAX_NODES
 ) -> int:
@@ -433,9 +530,26 @@ def count_unstable_roots(
 
     Every such root lies in the disc of :func:`rhp_radius`; the wanted set is
     all roots with ``Re s >= -1e-9 scale`` and the discretization is checked on
-    it, so none is missed.
+    it, so none is missed, as long as it converges (:func:`spectral_unstable_count`
+    says when it does not).
     """
     dde = system if isinstance(system, LinearDDE) else dde_from_quasi_polynomial(system)
-    margin = 1e-6 * max(1.0, 1.0 / tau) if tau > 0 else 1e-6
-    res = characteristic_roots(dde, tau, count=1, re_min=-margin, max_nodes=max_nodes)
-    return res.unstable_count
+    return _unstable_roots(dde, tau, max_nodes).unstable_count
+
+
+def spectral_unstable_count(
+    system: LinearDDE | QuasiPolynomial, tau: float, *, max_nodes: int = MAX_NODES
+) -> int | None:
+    """:func:`count_unstable_roots`, or ``None`` where the spectral method cannot resolve it.
+
+    ``None`` when the discretization the delay needs exceeds ``max_nodes``
+    (known from :func:`required_nodes`, nothing is computed) or did not
+    converge: a count that cannot be stood behind is not given.
+    """
+    dde = system if isinstance(system, LinearDDE) else dde_from_quasi_polynomial(system)
+    if not resolvable(dde, tau, re_min=-1.0, max_nodes=max_nodes):
+        return None
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        res = _unstable_roots(dde, tau, max_nodes)
+    return res.unstable_count if res.converged else None

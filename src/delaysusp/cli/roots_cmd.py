@@ -4,16 +4,30 @@ from __future__ import annotations
 
 import argparse
 import math
+import warnings
 
-from ..analysis.roots import CharacteristicRoots, characteristic_roots
+import numpy as np
+
+from ..analysis.roots import (
+    MAX_NODES,
+    CharacteristicRoots,
+    characteristic_roots,
+    max_resolved_delay,
+    required_nodes,
+    resolvable,
+)
+from ..analysis.stability import StabilityAnalysis, count_text, quarter_car_stability
 from ..model.axes import parse_axis
-from ..model.quarter_car import quarter_car_dde
+from ..model.quarter_car import QuarterCar, quarter_car_dde
 from .common import CliError, number, print_json, write_figure, write_text
 from .options import add_model_options, add_output_options, add_tau_option, model_from_args
 from .progress import progress_bar
 
 NAME = "roots"
 HELP = "rightmost characteristic roots (spectral collocation + Newton) at a delay, or over tau"
+
+#: The exact analysis needs a range > 0; at tau = 0 it only reads the Routh count.
+_TINY_TAU = 1e-9
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
@@ -35,7 +49,20 @@ def configure(parser: argparse.ArgumentParser) -> None:
     add_output_options(parser, progress=True)
 
 
-def format_table(result: CharacteristicRoots, cr: float) -> str:
+def exact_verdict(analysis: StabilityAnalysis, tau: float) -> str:
+    """The exact crossing analysis at ``tau``: ``unstable``, ``asymptotically stable``, ``marginal``."""
+    if analysis.unstable_roots_at(tau) > 0:
+        return "unstable"
+    return "asymptotically stable" if analysis.is_stable_at(tau) else "marginal"
+
+
+def _exact_words(analysis: StabilityAnalysis, tau: float) -> str:
+    n = analysis.unstable_roots_at(tau)
+    verdict = exact_verdict(analysis, tau)
+    return f"{verdict}, {count_text(n)} root{'' if n == 1 else 's'} with Re s > 0"
+
+
+def format_table(result: CharacteristicRoots, cr: float, verdict: str | None = None) -> str:
     """Readable table of roots, damping ratio and frequency."""
     lines = [
         f"Characteristic roots of the quarter car, c_r = {cr:g} N*s/m, tau = {result.tau:g} s"
@@ -53,9 +80,10 @@ def format_table(result: CharacteristicRoots, cr: float) -> str:
         )
     lines.append("")
     lines.append(f"  spectral abscissa: {result.spectral_abscissa:+.8f} 1/s")
-    verdict = "unstable" if result.spectral_abscissa > 0 else "asymptotically stable"
-    if result.spectral_abscissa == 0:
-        verdict = "marginal"
+    if verdict is None:
+        verdict = "unstable" if result.spectral_abscissa > 0 else "asymptotically stable"
+        if result.spectral_abscissa == 0:
+            verdict = "marginal"
     lines.append(f"  {verdict}")
     for note in result.notes:
         lines.append(f"  note: {note}")
@@ -76,8 +104,8 @@ def locus_csv(locus) -> str:
     return "\n".join(rows) + "\n"
 
 
-def _run_locus(args, car) -> int:
-    from ..analysis.stability import quarter_car_stability
+def _run_locus(args, car: QuarterCar) -> int:
+    from ..analysis.locus import root_locus
 
     try:
         axis = parse_axis(args.locus)
@@ -85,12 +113,29 @@ def _run_locus(args, car) -> int:
         raise CliError(f"--locus: {exc}") from None
     if not axis.is_delay:
         raise CliError(f"--locus must be a tau axis, got {axis.name!r}")
-    from ..analysis.locus import root_locus
-
-    with progress_bar("root locus", quiet=args.quiet, unit="delay") as bar:
-        locus = root_locus(quarter_car_dde(car), axis.values, int(args.count), progress=bar)
     tmax = max(axis.start, axis.stop)
-    analysis = quarter_car_stability(car, tmax) if tmax > 0 else None
+    analysis = quarter_car_stability(car, max(tmax, _TINY_TAU))
+    exact = [analysis.unstable_roots_at(float(t)) for t in axis.values]
+    try:
+        with progress_bar("root locus", quiet=args.quiet, unit="delay") as bar:
+            locus = root_locus(
+                quarter_car_dde(car),
+                axis.values,
+                int(args.count),
+                exact_unstable_roots=exact,
+                progress=bar,
+            )
+    except ValueError as exc:
+        raise CliError(f"--locus {axis}: {exc}") from None
+    bad = np.flatnonzero(~locus.resolved)
+    if bad.size:
+        k = int(bad[0])
+        raise CliError(
+            f"--locus {axis}: roots not resolved at {bad.size} of {axis.count} delays, the first "
+            f"at tau = {locus.taus[k]:g} s (exact crossing analysis: {_exact_words(analysis, float(locus.taus[k]))}); "
+            "nothing written"
+        )
+    analysis = analysis if tmax > 0 else None
     if args.csv:
         write_text(args.csv, locus_csv(locus))
     if args.out:
@@ -112,6 +157,8 @@ def _run_locus(args, car) -> int:
         if analysis:
             print("analytic crossing delays (eq. 24):")
             for s in analysis.switches:
+                if s.tau > tmax:
+                    break
                 print(f"  tau = {s.tau:.6f} s  omega = {s.omega:.4f} rad/s  dir {s.direction:+d}")
         worst = float(max(locus.max_residual.max(), 0.0))
         print(f"largest residual: {worst:.2e}")
@@ -124,7 +171,27 @@ def run(args: argparse.Namespace) -> int:
         return _run_locus(args, car)
     if args.csv:
         raise CliError("--csv needs --locus")
-    result = characteristic_roots(quarter_car_dde(car), float(args.tau), int(args.count))
+    tau = float(args.tau)
+    dde = quarter_car_dde(car)
+    analysis = quarter_car_stability(car, max(tau, _TINY_TAU))
+    if not resolvable(dde, tau):
+        raise CliError(
+            f"roots at tau = {tau:g} s need about {required_nodes(dde, tau):.4g} Chebyshev nodes "
+            f"and a finer check, more than the limit of {MAX_NODES}: not computed (exact crossing analysis: "
+            f"{_exact_words(analysis, tau)}); the roots are resolved for --tau up to "
+            f"{max_resolved_delay(dde):.4g} s"
+        )
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # the check below decides
+        result = characteristic_roots(dde, tau, int(args.count))
+    if not result.consistent_with(analysis.unstable_roots_at(tau)):
+        found = result.unstable_count
+        more = "+" if len(result.roots) and result.roots[-1].real > 0 else ""
+        raise CliError(
+            f"roots at tau = {tau:g} s not resolved: the spectral method (N = {result.nodes}"
+            f"{'' if result.converged else ', not converged'}) finds {found}{more} roots with "
+            f"Re s > 0, the exact crossing analysis {_exact_words(analysis, tau)}"
+        )
     if args.out:
         from ..plotting.roots import plot_roots
 
@@ -132,7 +199,7 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print_json({"model": car.to_dict(), **result.to_dict()})
     else:
-        print(format_table(result, car.adjustable_damping))
+        print(format_table(result, car.adjustable_damping, exact_verdict(analysis, tau)))
     if not math.isfinite(result.spectral_abscissa):
         return 1
     return 0
