@@ -19,7 +19,13 @@ root of ``D(s, 0)`` near the imaginary axis, ``Q(i omega)`` near 0, or an
 inconsistent count) are redone with the exact scalar analysis
 :func:`~delaysusp.analysis.stability.analyze_delay_stability` and, if that fails,
 with the spectral method :func:`~delaysusp.analysis.roots.count_unstable_roots`. A few
-random cells are always re-checked with the spectral method.
+random cells are always re-checked with the spectral method; a cell beyond
+that method's reach (:func:`~delaysusp.analysis.roots.resolvable`) is not
+checked and is reported as such, never compared with an unconverged count.
+
+The grid's size is checked before anything is allocated (at most
+:data:`MAX_CHART_CELLS` cells), and the work goes in chunks of at most
+:data:`CELLS_PER_CHUNK` cells, so memory stays bounded for any accepted grid.
 """
 
 from __future__ import annotations
@@ -31,18 +37,31 @@ import numpy as np
 
 from .._util.progress import ProgressCallback, track
 from ..model.axes import Axis, parse_axis
+from ..model.parameters import parameter
 from ..model.quarter_car import QuarterCar, quarter_car_dde
 from .batched import batched_crossings, unstable_counts
 from .gain_intervals import GainInterval, delay_independent_gain_intervals
 from .quasipoly import QuasiPolynomial, quarter_car_coefficients
-from .roots import count_unstable_roots
+from .roots import spectral_unstable_count
 from .stability import analyze_delay_stability
 
 __all__ = [
     "StabilityChart",
     "SpotCheck",
     "stability_chart",
+    "check_chart_size",
+    "MAX_CHART_CELLS",
+    "CELLS_PER_CHUNK",
 ]
+
+#: Most cells of a chart: a few int64 grids of this size (~32 MB each) and its CSV text.
+MAX_CHART_CELLS = 4_000_000
+#: Cells computed at once: the float temporaries of the closed-form count (~10 per cell).
+CELLS_PER_CHUNK = 1 << 18
+#: Most parameter sets redone by the exact scalar analysis (~10 ms each).
+MAX_EXACT_FALLBACK = 20_000
+#: Counts are exact integers while the periods up to the largest delay stay below this.
+_MAX_PERIODS = 2.0**52
 
 TWO_PI = 2.0 * math.pi
 _FIELDS = (
@@ -64,12 +83,20 @@ def _coefficients(params: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray
 
 @dataclass(frozen=True)
 class SpotCheck:
-    """One cell re-computed with the spectral method."""
+    """One cell re-computed with the spectral method.
+
+    ``spectral`` is ``None`` when that method cannot resolve the cell (the delay
+    needs more nodes than it may use, or it did not converge): not checked.
+    """
 
     x: float
     y: float
     analytic: int
-    spectral: int
+    spectral: int | None
+
+    @property
+    def resolved(self) -> bool:
+        return self.spectral is not None
 
     @property
     def agree(self) -> bool:
@@ -81,7 +108,7 @@ class SpotCheck:
             "y": self.y,
             "analytic": self.analytic,
             "spectral": self.spectral,
-            "agree": self.agree,
+            "agree": self.agree if self.resolved else None,
         }
 
 
@@ -140,7 +167,8 @@ class StabilityChart:
             parts.append(f"{self.fallback_cells} exact-fallback cells")
         if self.spot_checks:
             agree = sum(c.agree for c in self.spot_checks)
-            parts.append(f"spot checks {agree}/{len(self.spot_checks)} agree")
+            checked = sum(c.resolved for c in self.spot_checks)
+            parts.append(f"spot checks {agree}/{checked} agree")
         return f"StabilityChart({', '.join(parts)})"
 
     def plot(self, ax=None, **kwargs):
@@ -177,7 +205,13 @@ class StabilityChart:
 
     @property
     def spot_check_mismatches(self) -> list[SpotCheck]:
-        return [c for c in self.spot_checks if not c.agree]
+        """Spot checks the spectral method resolved and that disagree: the chart is wrong there."""
+        return [c for c in self.spot_checks if c.resolved and not c.agree]
+
+    @property
+    def spot_checks_unresolved(self) -> list[SpotCheck]:
+        """Spot checks beyond the spectral method's reach (not checked)."""
+        return [c for c in self.spot_checks if not c.resolved]
 
     def rows(self):
         """``(x, y, unstable_roots)`` for every cell, x outer, y inner."""
@@ -234,9 +268,37 @@ def _exact_counts(car_k: QuarterCar, taus: np.ndarray) -> np.ndarray:
         from .quasipoly import quasi_polynomial_from_dde
 
         analysis = analyze_delay_stability(quasi_polynomial_from_dde(dde), tau_max)
-        return np.array([analysis.unstable_roots_at(float(t)) for t in taus])
+        return analysis.unstable_roots_at_many(taus)
     except (RuntimeError, ValueError):
-        return np.array([count_unstable_roots(dde, float(t)) for t in taus])
+        counts = [spectral_unstable_count(dde, float(t)) for t in taus]
+        if any(c is None for c in counts):
+            raise ValueError(
+                f"the chart cell {car_k} is resolved neither by the exact analysis nor by "
+                "the spectral method"
+            ) from None
+        return np.array(counts)
+
+
+def check_chart_size(x: Axis, y: Axis) -> int:
+    """The number of cells of an ``x`` by ``y`` chart; ``ValueError`` above :data:`MAX_CHART_CELLS`.
+
+    Called before anything is allocated; the message states the limit.
+    """
+    cells = int(x.count) * int(y.count)
+    if cells > MAX_CHART_CELLS:
+        raise ValueError(
+            f"a chart of {x.count} x {y.count} = {cells} cells is more than the limit of "
+            f"{MAX_CHART_CELLS} cells; use fewer points (e.g. 2000 x 2000)"
+        )
+    return cells
+
+
+def _check_axis_range(axis: Axis) -> None:
+    """Both ends of an axis within the parameter's range (model/parameters.py)."""
+    par = parameter(axis.parameter)
+    for end in (axis.start, axis.stop):
+        if not par.admits(end):
+            raise ValueError(f"axis {axis}: {par.name} must be {par.range_text}, got {end:g}")
 
 
 def _as_axis(axis: Axis | str, which: str) -> Axis:
@@ -293,6 +355,9 @@ def stability_chart(
     car = QuarterCar.paper() if car is None else car
     if x.parameter == y.parameter:
         raise ValueError(f"both axes are {x.parameter}; choose two different parameters")
+    _check_axis_range(x)
+    _check_axis_range(y)
+    check_chart_size(x, y)
     if x.is_delay or y.is_delay:
         if tau is not None:
             raise ValueError("tau is an axis; do not also give a fixed tau")
@@ -318,11 +383,20 @@ def stability_chart(
     direction = np.zeros((K, r), dtype=int)
     delicate = np.zeros(K, dtype=bool)
     n0 = np.zeros(K, dtype=int)
+    chunk = max(1, min(int(chunk), CELLS_PER_CHUNK // tau_grid.shape[1]))
     starts = range(0, K, chunk)
     starts = track(starts, progress, total=len(starts))
+    tau_far = float(np.max(tau_grid))
     for a in starts:
         b = min(K, a + chunk)
         cr = batched_crossings(P[a:b], Q[a:b])
+        w_far = float(np.nanmax(cr.omega, initial=0.0))
+        if tau_far * w_far / TWO_PI > _MAX_PERIODS:
+            raise ValueError(
+                f"the delays reach {tau_far:g} s, {tau_far * w_far / TWO_PI:.3g} periods of the "
+                f"crossing at {w_far:.6g} rad/s: a chart counts roots up to "
+                f"{_MAX_PERIODS * TWO_PI / w_far:.3g} s (use `stability` for longer delays)"
+            )
         counts[a:b] = unstable_counts(cr, tau_grid)
         omega[a:b, : cr.omega.shape[1]] = cr.omega
         theta[a:b, : cr.theta.shape[1]] = cr.theta
@@ -330,6 +404,12 @@ def stability_chart(
         n0[a:b] = cr.n0
         delicate[a:b] |= cr.delicate
     delicate |= np.any(counts < 0, axis=1)
+    if np.count_nonzero(delicate) > MAX_EXACT_FALLBACK:
+        raise ValueError(
+            f"{np.count_nonzero(delicate)} parameter sets of the chart are delicate (nearly "
+            f"repeated crossings or roots near the imaginary axis) and need the exact scalar "
+            f"analysis, more than the limit of {MAX_EXACT_FALLBACK}; use fewer points"
+        )
     fallback = 0
     for k in np.flatnonzero(delicate):
         car_k = _car_at(car, params, k)
@@ -386,6 +466,6 @@ def _spot_check(chart: StabilityChart, car: QuarterCar, n: int, seed: int) -> li
         values = {chart.x.parameter: float(xs[i]), chart.y.parameter: float(ys[j])}
         t = values.pop("tau", chart.tau)
         car_c = replace(car, **values)
-        spectral = count_unstable_roots(quarter_car_dde(car_c), float(t))
+        spectral = spectral_unstable_count(quarter_car_dde(car_c), float(t))
         out.append(SpotCheck(float(xs[i]), float(ys[j]), int(chart.unstable_roots[j, i]), spectral))
     return out

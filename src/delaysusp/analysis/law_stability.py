@@ -22,11 +22,21 @@ import numpy as np
 
 from ..model.control_laws import ControlLaw
 from ..model.quarter_car import QuarterCar
+from .chart import MAX_CHART_CELLS
 from .gain_intervals import GainInterval, delay_independent_gain_intervals
 from .quasipoly import QuasiPolynomial, quasi_polynomial_from_dde
 from .stability import StabilityAnalysis, analyze_delay_stability
 
-__all__ = ["LawStability", "law_stability", "LawStabilityChart", "law_stability_chart"]
+__all__ = [
+    "LawStability",
+    "law_stability",
+    "LawStabilityChart",
+    "law_stability_chart",
+    "MAX_CHART_GAINS",
+]
+
+#: Most gains of a (gain, tau) chart: each is one exact crossing analysis (~5 ms).
+MAX_CHART_GAINS = 20_000
 
 
 @dataclass
@@ -148,20 +158,40 @@ def law_stability_chart(
 
     ``P`` does not depend on the gain and ``Q = g Q1``, so each gain costs one
     crossing analysis (polynomial roots); counts at every delay follow from
-    its switches.
+    its crossings in closed form.
+
+    Raises
+    ------
+    ValueError
+        Before anything is allocated, for more than
+        :data:`~delaysusp.analysis.chart.MAX_CHART_CELLS` cells or
+        :data:`MAX_CHART_GAINS` gains (one analysis each); the message states the limit.
     """
     g = np.asarray(gains, dtype=float).ravel()
     t = np.asarray(taus, dtype=float).ravel()
     if g.size == 0 or t.size == 0 or np.any(g < 0) or np.any(t < 0):
         raise ValueError("gains and taus must be non-empty and >= 0")
+    if not (np.all(np.isfinite(g)) and np.all(np.isfinite(t))):
+        raise ValueError("gains and taus must be finite")
+    if g.size * t.size > MAX_CHART_CELLS or g.size > MAX_CHART_GAINS:
+        raise ValueError(
+            f"a chart of {g.size} gains x {t.size} delays is more than the limit of "
+            f"{MAX_CHART_CELLS} cells and {MAX_CHART_GAINS} gains; use fewer points"
+        )
     ideal = law.ideal()
     unit = _unit_qp(car, ideal)
     tau_max = max(float(t.max()), 1e-9)
-    counts = np.zeros((g.size, t.size), dtype=int)
+    counts = np.zeros((g.size, t.size), dtype=np.int64)
     crit = np.full(g.size, np.nan)
     for i, gi in enumerate(g):
         a = analyze_delay_stability(QuasiPolynomial(unit.p, gi * unit.q), tau_max)
-        counts[i] = [a.unstable_roots_at(float(tj)) for tj in t]
+        row = a.unstable_roots_at_many(t)
+        if row.dtype == object:
+            raise ValueError(
+                f"the delays reach {tau_max:g} s: more roots with Re s > 0 than a chart can "
+                "count (use `law_stability` for longer delays)"
+            )
+        counts[i] = row
         if a.critical_delay is not None:
             crit[i] = a.critical_delay
     return LawStabilityChart(

@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import argparse
-import sys
 
-from ..analysis.chart import stability_chart
+from ..analysis.chart import MAX_CHART_CELLS, check_chart_size, stability_chart
 from ..model.axes import parse_axis
+from ..model.parameters import CAR_PARAMETERS, DELAY
 from .common import CliError, number, print_json, write_figure, write_text
 from .options import add_model_options, add_output_options, add_tau_option, model_from_args
 from .progress import progress_bar
@@ -15,13 +15,30 @@ NAME = "chart"
 HELP = "number of right-half-plane roots over a grid of two parameters (NAME:START:STOP:COUNT)"
 
 
+def axis_names_help() -> str:
+    """The axis names a chart takes, from the parameter table: ``tau [s] (delay), cr ...``."""
+    names = []
+    for p in (DELAY, *CAR_PARAMETERS):
+        aliases = "/".join(a for a in p.aliases if a != p.name)
+        names.append(f"{p.name}{f' ({aliases})' if aliases else ''} [{p.unit}]")
+    return "; ".join(names)
+
+
 def configure(parser: argparse.ArgumentParser) -> None:
     add_model_options(parser)
+    names = axis_names_help()
+    cells = f"at most {MAX_CHART_CELLS} cells in all"
     parser.add_argument(
-        "--x", required=True, metavar="NAME:START:STOP:COUNT", help="x axis, e.g. cr:500:3000:251"
+        "--x",
+        required=True,
+        metavar="NAME:START:STOP:COUNT",
+        help=f"x axis, e.g. cr:500:3000:251; NAME is one of {names}; {cells}",
     )
     parser.add_argument(
-        "--y", required=True, metavar="NAME:START:STOP:COUNT", help="y axis, e.g. tau:0:0.3:301"
+        "--y",
+        required=True,
+        metavar="NAME:START:STOP:COUNT",
+        help="y axis, e.g. tau:0:0.3:301; NAME as for --x (at most one axis is tau)",
     )
     add_tau_option(parser, "fixed delay [s] when neither axis is tau", default=None)
     parser.add_argument("--out", metavar="FIG.png", help="write the chart figure")
@@ -40,6 +57,7 @@ def run(args: argparse.Namespace) -> int:
     try:
         x = parse_axis(args.x)
         y = parse_axis(args.y)
+        check_chart_size(x, y)  # before the progress bar, before anything is allocated
     except ValueError as exc:
         raise CliError(str(exc)) from None
     try:
@@ -49,18 +67,25 @@ def run(args: argparse.Namespace) -> int:
             )
     except ValueError as exc:
         raise CliError(str(exc)) from None
+    bad = chart.spot_check_mismatches
+    if bad:  # a failed self-check is an error: the chart is not written or printed
+        c = bad[0]
+        raise CliError(
+            f"spectral spot check failed at {x.name} = {c.x:g}, {y.name} = {c.y:g}: exact "
+            f"analysis {c.analytic}, spectral method {c.spectral} roots with Re s > 0"
+            + (
+                f" ({len(bad) - 1} more of {len(chart.spot_checks)} checks disagree)"
+                if len(bad) > 1
+                else ""
+            )
+            + "; nothing written"
+        )
     if args.csv:
         write_text(args.csv, chart.to_csv())
     if args.out:
         from ..plotting.chart import plot_stability_chart
 
         write_figure(plot_stability_chart(chart)[0], args.out)
-    for c in chart.spot_check_mismatches:
-        print(
-            f"delaysusp chart: warning: spot check at ({c.x:g}, {c.y:g}): analytic "
-            f"{c.analytic}, spectral {c.spectral} roots with Re s > 0",
-            file=sys.stderr,
-        )
     if args.json:
         print_json(chart.to_dict())
     else:
@@ -71,7 +96,16 @@ def run(args: argparse.Namespace) -> int:
             ivs = " U ".join(str(iv) for iv in chart.delay_independent_cr)
             print(f"  c_r stable for every delay: {ivs} N*s/m")
         ok = sum(c.agree for c in chart.spot_checks)
-        print(f"  spectral spot checks: {ok}/{len(chart.spot_checks)} agree")
+        unresolved = len(chart.spot_checks_unresolved)
+        checked = len(chart.spot_checks) - unresolved
+        print(
+            f"  spectral spot checks: {ok}/{checked} agree"
+            + (
+                f" ({unresolved} beyond the spectral method's reach, not checked)"
+                if unresolved
+                else ""
+            )
+        )
         print(f"  exact fallback cells: {chart.fallback_cells}; {chart.seconds:.2f} s")
         for path in (args.csv, args.out):
             if path:

@@ -12,8 +12,9 @@ from .._util.progress import track
 from ..analysis.law_stability import law_stability, law_stability_chart
 from ..model.axes import parse_axis
 from ..model.control_laws import LAWS, ControlLaw
+from ..model.parameters import parameter
 from ..simulation.simulate import simulate
-from .common import CliError, print_json
+from .common import CliError, print_json, with_flags
 from .options import (
     add_duration_option,
     add_law_options,
@@ -53,8 +54,14 @@ def configure(parser: argparse.ArgumentParser) -> None:
         help="(gain, tau) stability chart of one linear law; needs --chart-tau",
     )
     g.add_argument("--chart-tau", metavar="tau:START:STOP:COUNT", help="delay axis of the chart")
-    g.add_argument("--plot", metavar="FIG.png", help="figure of the chart")
-    g.add_argument("--csv", metavar="FILE.csv", help="chart as gain,tau_s,unstable_roots")
+    g.add_argument(
+        "--plot", metavar="FIG.png", help="figure of the chart (needs --chart-gain, --chart-tau)"
+    )
+    g.add_argument(
+        "--csv",
+        metavar="FILE.csv",
+        help="chart as gain,tau_s,unstable_roots (needs --chart-gain, --chart-tau)",
+    )
     add_output_options(parser, progress=True)
 
 
@@ -70,7 +77,12 @@ def run(args: argparse.Namespace) -> int:
     names = list(LAWS) if args.law == "all" else [args.law]
     if args.chart_gain or args.chart_tau:
         return _chart(args, car, names)
-    laws = [law_from_args(args, name) for name in names]  # bad law options: error before the bar
+    for flag, value in (("--plot", args.plot), ("--csv", args.csv)):
+        if value:
+            raise CliError(
+                f"{flag} writes the (gain, tau) chart: give --chart-gain and --chart-tau too"
+            )
+    laws = [_checked_law(args, name) for name in names]  # bad law options: error before the bar
     with progress_bar("control laws", quiet=args.quiet, unit="law") as bar:
         rows = [_law_row(args, car, road, law) for law in track(laws, bar)]
     if args.json:
@@ -80,6 +92,33 @@ def run(args: argparse.Namespace) -> int:
     if not args.no_simulate:
         _print_ride(rows)
     return 0
+
+
+#: The law's fields -> the flags that set them (errors name what the user typed).
+_LAW_FLAGS = {"gain": "--gain", "c_min": "--c-min", "c_max": "--c-max", "alpha": "--alpha"}
+
+
+def _checked_law(args, name: str) -> ControlLaw:
+    """The law from the flags, its gain and damper band within the parameter table's ranges."""
+    law = law_from_args(args, name)
+    values = {"gain": law.gain, "c_min": args.c_min, "c_max": args.c_max}
+    for key, value in values.items():
+        if value is None or (key == "gain" and not law.linear_law):
+            continue
+        try:
+            parameter(key).check(value)
+        except ValueError as exc:
+            raise with_flags(exc, _LAW_FLAGS) from None
+    return law
+
+
+def _simulate(car, tau, road, duration, law: ControlLaw, damper: str):
+    try:
+        return simulate(car, tau, road, duration, law=law)
+    except ValueError as exc:  # e.g. a step count the integrator refuses
+        raise with_flags(
+            ValueError(f"ride of {law.name} ({damper} damper): {exc}"), {"duration": "--duration"}
+        ) from None
 
 
 def _law_row(args, car, road, law: ControlLaw) -> dict:
@@ -96,7 +135,7 @@ def _law_row(args, car, road, law: ControlLaw) -> dict:
             else [("semiactive", law)]
         )
         for damper, lw in variants:
-            r = simulate(car, args.tau, road, args.duration, law=lw)
+            r = _simulate(car, args.tau, road, args.duration, lw, damper)
             row[damper] = {
                 "rms": r.rms,
                 "weighted_rms_body_acceleration": r.weighted_rms,
@@ -178,10 +217,13 @@ def _chart(args, car, names) -> int:
         raise CliError(
             f"--chart-gain must be the law's gain axis, e.g. gain:0:3000:101; got {ga.name!r}"
         )
-    law = law_from_args(args, names[0])
+    law = _checked_law(args, names[0])
     if not law.linear_law:
         raise CliError(f"{law.name} is switching: no exact linear chart")
-    chart = law_stability_chart(car, law, ga.values, ta.values)
+    try:
+        chart = law_stability_chart(car, law, ga.values, ta.values)
+    except ValueError as exc:
+        raise CliError(f"--chart-gain {ga} --chart-tau {ta}: {exc}") from None
     try:
         if args.csv:
             from .._util.fileio import atomic_write_text
