@@ -107,7 +107,9 @@ def test_control_gain_out_of_range_is_one_line():
 # -- 2. roots: never a verdict the exact analysis contradicts ------------------------------
 
 
-@pytest.mark.parametrize(("tau", "count"), [("100", "738"), ("1000", "7366"), ("1e9", "about")])
+@pytest.mark.parametrize(
+    ("tau", "count"), [("100", "738"), ("1000", "7366"), ("1e9", "about"), ("1.7e308", "about")]
+)
 def test_roots_beyond_reach_refused_with_the_exact_verdict(tau, count):
     line = one_line_error(bounded("roots", "--cr", "1300", "--tau", tau, timeout=60))
     assert "more than the limit of 320: not computed" in line
@@ -177,6 +179,13 @@ def test_chart_cells_beyond_the_spectral_reach_are_not_compared(capsys):
     assert "beyond the spectral method's reach, not checked" in out
 
 
+def test_chart_spot_checks_are_bounded(capsys):
+    code, _, err = run(
+        capsys, "chart", *("--x", "cr:500:3000:6", "--y", "tau:0:0.3:5"), "--spot-checks", "1000000"
+    )
+    assert code == 2 and "--spot-checks must be in [0, 100]" in err
+
+
 def test_chart_delays_beyond_exact_integer_counts_refused(capsys):
     code, _, err = run(capsys, "chart", "--x", "cr:500:3000:6", "--y", "tau:0:1e300:5")
     assert code == 2 and "a chart counts roots up to" in err
@@ -204,9 +213,9 @@ def test_chart_help_lists_the_axis_names(capsys):
 @pytest.mark.parametrize(
     ("flag", "value", "message"),
     [
-        ("--sprung-mass", "1e308", "sprung_mass must be in [0.001, 1e+07] kg, got 1e+308"),
-        ("--unsprung-mass", "1e-300", "unsprung_mass must be in [0.001, 1e+07] kg, got 1e-300"),
-        ("--cr", "1e300", "must be in [0, 1e+07] N*s/m, got 1e+300"),
+        ("--sprung-mass", "1e308", "--sprung-mass must be in [0.001, 1e+07] kg, got 1e+308"),
+        ("--unsprung-mass", "1e-300", "--unsprung-mass must be in [0.001, 1e+07] kg, got 1e-300"),
+        ("--cr", "1e300", "--cr must be in [0, 1e+07] N*s/m, got 1e+300"),
     ],
 )
 def test_extreme_model_values_are_one_line_with_the_range(capsys, command, flag, value, message):

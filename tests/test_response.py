@@ -97,3 +97,11 @@ def test_iso8608_comfort_against_an_independent_integration():
     psd = ISO8608_GD_N0["C"] * (f / v / 0.1) ** -2.0 / v  # ISO 8608, waviness 2
     expected = np.sqrt(np.trapezoid(np.abs(wk_weighting(f) * body) ** 2 * psd, f))
     assert iso8608_weighted_rms(car, tau, road) == pytest.approx(expected, rel=2e-4)
+
+
+def test_overflowing_response_is_an_error_not_nan():
+    """Issue 11: tau = f = 1e300 gave NaN gains with exit 0."""
+    with pytest.raises(ValueError, match="not finite"):
+        quarter_car_frequency_response(PAPER_TABLE2, 1e300, [1.0, 1e300])
+    fr = quarter_car_frequency_response(PAPER_TABLE2, 1e300, [1.0])
+    assert np.all(np.isfinite(fr.gain("body_acceleration")))

@@ -52,12 +52,15 @@ __all__ = [
     "check_chart_size",
     "MAX_CHART_CELLS",
     "CELLS_PER_CHUNK",
+    "MAX_SPOT_CHECKS",
 ]
 
 #: Most cells of a chart: a few int64 grids of this size (~32 MB each) and its CSV text.
 MAX_CHART_CELLS = 4_000_000
 #: Cells computed at once: the float temporaries of the closed-form count (~10 per cell).
 CELLS_PER_CHUNK = 1 << 18
+#: Most spectral spot checks (each up to a few seconds near the method's reach).
+MAX_SPOT_CHECKS = 100
 #: Most parameter sets redone by the exact scalar analysis (~10 ms each).
 MAX_EXACT_FALLBACK = 20_000
 #: Counts are exact integers while the periods up to the largest delay stay below this.
@@ -358,6 +361,8 @@ def stability_chart(
     _check_axis_range(x)
     _check_axis_range(y)
     check_chart_size(x, y)
+    if not 0 <= spot_checks <= MAX_SPOT_CHECKS:
+        raise ValueError(f"spot_checks must be in [0, {MAX_SPOT_CHECKS}], got {spot_checks}")
     if x.is_delay or y.is_delay:
         if tau is not None:
             raise ValueError("tau is an axis; do not also give a fixed tau")

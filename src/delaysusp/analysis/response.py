@@ -118,6 +118,12 @@ def frequency_response(
         Frequencies [Hz], >= 0.
     input_index : int
         Which input column of ``E`` drives the system.
+
+    Raises
+    ------
+    ValueError
+        Bad ``tau`` or frequencies, or a frequency so high that the response
+        overflows (it is never returned as NaN).
     """
     if not (np.isfinite(tau) and tau >= 0):
         raise ValueError(f"tau must be a finite number >= 0 [s], got {tau!r}")
@@ -125,13 +131,21 @@ def frequency_response(
     if not np.all(np.isfinite(f)) or np.any(f < 0):
         raise ValueError("frequencies must be finite and >= 0 [Hz]")
     s = 2j * np.pi * f
-    z = np.exp(-s * tau)
+    with np.errstate(over="ignore", invalid="ignore"):
+        z = np.exp(-s * tau)
     n = dde.order
     # Batched solve: (s I - A - B z) X = E for every frequency at once.
     system = s[:, None, None] * np.eye(n) - dde.A[None] - dde.B[None] * z[:, None, None]
     rhs = np.broadcast_to(dde.E[:, input_index], (len(f), n))[..., None]
-    x = np.linalg.solve(system, rhs)[..., 0]  # (nf, n)
-    y = x @ dde.C.T + (x * z[:, None]) @ dde.C_delayed.T + dde.D[:, input_index][None, :]
+    with np.errstate(over="ignore", invalid="ignore"):
+        x = np.linalg.solve(system, rhs)[..., 0]  # (nf, n)
+        y = x @ dde.C.T + (x * z[:, None]) @ dde.C_delayed.T + dde.D[:, input_index][None, :]
+    if not np.all(np.isfinite(y)):
+        bad = f[~np.all(np.isfinite(y), axis=1)]
+        raise ValueError(
+            f"the response at {bad[0]:g} Hz and tau = {tau:g} s is not finite (overflow); "
+            "use lower frequencies or delays"
+        )
     names = dde.output_names or tuple(f"y{i}" for i in range(y.shape[1]))
     stable = analyze_delay_stability(quasi_polynomial_from_dde(dde), max(tau, 1e-12)).is_stable_at(
         tau

@@ -128,7 +128,8 @@ def rhp_radius(dde: LinearDDE) -> float:
 def _nodes_for(scale: float, tau: float) -> float:
     # e^{lambda theta} on [-tau, 0] has Chebyshev bandwidth |lambda| tau / 2; about
     # 12 more modes reach round-off (Trefethen, Approximation Theory, ch. 8).
-    return max(10.0, math.ceil(0.6 * scale * tau) + 12.0)
+    need = 0.6 * scale * tau
+    return max(10.0, math.ceil(need) + 12.0) if math.isfinite(need) else math.inf
 
 
 def _initial_nodes(scale: float, tau: float, max_nodes: int = MAX_NODES) -> int:

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import argparse
 
-from ..analysis.chart import MAX_CHART_CELLS, check_chart_size, stability_chart
+from ..analysis.chart import MAX_CHART_CELLS, MAX_SPOT_CHECKS, check_chart_size, stability_chart
 from ..model.axes import parse_axis
 from ..model.parameters import CAR_PARAMETERS, DELAY
-from .common import CliError, number, print_json, write_figure, write_text
+from .common import CliError, number, print_json, with_flags, write_figure, write_text
 from .options import add_model_options, add_output_options, add_tau_option, model_from_args
 from .progress import progress_bar
 
@@ -47,7 +47,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
         "--spot-checks",
         type=number(minimum=0, integer=True),
         default=8,
-        help="random cells re-checked with the spectral method (default: %(default)d)",
+        help=f"random cells re-checked with the spectral method, at most {MAX_SPOT_CHECKS} "
+        "(default: %(default)d)",
     )
     add_output_options(parser, progress=True)
 
@@ -66,7 +67,7 @@ def run(args: argparse.Namespace) -> int:
                 x, y, car, tau=args.tau, spot_checks=int(args.spot_checks), progress=bar
             )
     except ValueError as exc:
-        raise CliError(str(exc)) from None
+        raise with_flags(exc, {"spot_checks": "--spot-checks"}) from None
     bad = chart.spot_check_mismatches
     if bad:  # a failed self-check is an error: the chart is not written or printed
         c = bad[0]

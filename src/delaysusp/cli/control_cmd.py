@@ -16,6 +16,7 @@ from ..model.parameters import parameter
 from ..simulation.simulate import simulate
 from .common import CliError, print_json, with_flags
 from .options import (
+    LAW_FLAGS,
     add_duration_option,
     add_law_options,
     add_model_options,
@@ -94,10 +95,6 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-#: The law's fields -> the flags that set them (errors name what the user typed).
-_LAW_FLAGS = {"gain": "--gain", "c_min": "--c-min", "c_max": "--c-max", "alpha": "--alpha"}
-
-
 def _checked_law(args, name: str) -> ControlLaw:
     """The law from the flags, its gain and damper band within the parameter table's ranges."""
     law = law_from_args(args, name)
@@ -108,7 +105,7 @@ def _checked_law(args, name: str) -> ControlLaw:
         try:
             parameter(key).check(value)
         except ValueError as exc:
-            raise with_flags(exc, _LAW_FLAGS) from None
+            raise with_flags(exc, LAW_FLAGS) from None
     return law
 
 
