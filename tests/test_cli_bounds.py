@@ -252,3 +252,29 @@ def test_control_chart_limits(capsys):
         *("--chart-tau", "tau:0:0.2:3"),
     )
     assert code == 2 and "gain must be in [0, 1e+07] N*s/m, got 1e+12" in err
+
+
+# -- the exact analysis's own consistency check is an error, not a traceback --------------
+
+
+@pytest.mark.parametrize(
+    ("module", "name", "argv"),
+    [
+        ("stability_cmd", "quarter_car_stability", ["stability"]),
+        ("roots_cmd", "quarter_car_stability", ["roots", "--tau", "0.02"]),
+        ("response_cmd", "quarter_car_stability", ["response", "--freq", "1"]),
+        ("control_cmd", "law_stability", ["control", "--law", "skyhook", "--no-simulate"]),
+    ],
+)
+def test_inconsistent_crossings_are_one_line(capsys, monkeypatch, module, name, argv):
+    import importlib
+
+    from delaysusp.analysis.stability import InconsistentCrossings
+
+    def fail(*args, **kwargs):
+        raise InconsistentCrossings("inconsistent crossing count at tau=0.1 s; please report")
+
+    monkeypatch.setattr(importlib.import_module(f"delaysusp.cli.{module}"), name, fail)
+    code, out, err = run(capsys, *argv, "--quiet") if argv[0] == "control" else run(capsys, *argv)
+    assert code == 2 and out == "" and len(err.strip().splitlines()) == 1
+    assert "inconsistent crossing count" in err

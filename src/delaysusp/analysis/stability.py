@@ -45,6 +45,7 @@ __all__ = [
     "analyze_delay_stability",
     "quarter_car_stability",
     "MAX_LISTED_SWITCHES",
+    "InconsistentCrossings",
 ]
 
 TWO_PI = 2.0 * math.pi
@@ -53,6 +54,15 @@ TWO_PI = 2.0 * math.pi
 #: ``Crossing.delays``; 16 bytes of delay and a small object each. The counts
 #: at any delay do not need the list (closed form).
 MAX_LISTED_SWITCHES = 10_000
+
+
+class InconsistentCrossings(RuntimeError):
+    """The crossings of a quasi-polynomial count fewer than 0 right-half-plane roots.
+
+    Round-off in the crossing frequencies or directions of a degenerate case;
+    never seen inside the parameter table's ranges, but a caller (the CLI)
+    reports it as an error instead of a result.
+    """
 
 
 def _delay(theta: float, omega: float, k: int) -> float:
@@ -303,7 +313,7 @@ class StabilityAnalysis:
             if c.direction:
                 count += 2 * c.direction * c.delays_up_to(tau)
         if count < 0:
-            raise RuntimeError(
+            raise InconsistentCrossings(
                 f"inconsistent crossing count at tau={tau:.6g} s; please report this parameter set"
             )
         return count
@@ -340,7 +350,9 @@ class StabilityAnalysis:
                 return exact.astype(np.int64)
             return exact
         if np.any(count < 0):
-            raise RuntimeError("inconsistent crossing count; please report this parameter set")
+            raise InconsistentCrossings(
+                "inconsistent crossing count; please report this parameter set"
+            )
         return count
 
     def is_stable_at(self, tau: float) -> bool:
@@ -545,7 +557,7 @@ def analyze_delay_stability(qp: QuasiPolynomial, tau_max: float = 1.0) -> Stabil
     for t, omega, direction in events:
         count += 2 * direction
         if count < 0:
-            raise RuntimeError(
+            raise InconsistentCrossings(
                 f"inconsistent crossing count at tau={t:.6g} s (omega={omega:.6g}); "
                 "please report this parameter set"
             )

@@ -10,6 +10,7 @@ from dataclasses import replace
 
 from .._util.progress import track
 from ..analysis.law_stability import law_stability, law_stability_chart
+from ..analysis.stability import InconsistentCrossings
 from ..model.axes import parse_axis
 from ..model.control_laws import LAWS, ControlLaw
 from ..model.parameters import parameter
@@ -73,6 +74,13 @@ def _fmt_windows(windows) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
+    try:
+        return _run(args)
+    except InconsistentCrossings as exc:  # round-off in a degenerate case: say it, no traceback
+        raise CliError(str(exc)) from None
+
+
+def _run(args: argparse.Namespace) -> int:
     car = model_from_args(args)
     road = road_from_args(args)
     names = list(LAWS) if args.law == "all" else [args.law]

@@ -11,7 +11,7 @@ from ..analysis.response import (
     iso8608_weighted_rms,
     quarter_car_frequency_response,
 )
-from ..analysis.stability import quarter_car_stability
+from ..analysis.stability import InconsistentCrossings, quarter_car_stability
 from ..model.outputs import OUTPUT_NAMES, OUTPUTS, ROAD
 from ..model.roads import KMH, ISO8608Road
 from .common import CliError, print_json, write_figure
@@ -52,6 +52,13 @@ def configure(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    try:
+        return _run(args)
+    except InconsistentCrossings as exc:  # round-off in a degenerate case: say it, no traceback
+        raise CliError(str(exc)) from None
+
+
+def _run(args: argparse.Namespace) -> int:
     car = model_from_args(args)
     taus = list(args.tau)
     freqs = args.freq if args.freq is not None else list(np.geomspace(0.1, 100.0, 400))

@@ -16,7 +16,12 @@ from ..analysis.roots import (
     required_nodes,
     resolvable,
 )
-from ..analysis.stability import StabilityAnalysis, count_text, quarter_car_stability
+from ..analysis.stability import (
+    InconsistentCrossings,
+    StabilityAnalysis,
+    count_text,
+    quarter_car_stability,
+)
 from ..model.axes import parse_axis
 from ..model.quarter_car import QuarterCar, quarter_car_dde
 from .common import CliError, number, print_json, write_figure, write_text
@@ -166,6 +171,13 @@ def _run_locus(args, car: QuarterCar) -> int:
 
 
 def run(args: argparse.Namespace) -> int:
+    try:
+        return _run(args)
+    except InconsistentCrossings as exc:  # round-off in a degenerate case: say it, no traceback
+        raise CliError(str(exc)) from None
+
+
+def _run(args: argparse.Namespace) -> int:
     car = model_from_args(args)
     if args.locus:
         return _run_locus(args, car)

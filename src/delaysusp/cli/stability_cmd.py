@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import argparse
 
-from ..analysis.stability import StabilityAnalysis, quarter_car_stability
-from .common import print_json
+from ..analysis.stability import InconsistentCrossings, StabilityAnalysis, quarter_car_stability
+from .common import CliError, print_json
 from .options import add_model_options, add_output_options, add_tau_max_option, model_from_args
 
 NAME = "stability"
@@ -62,6 +62,13 @@ def format_report(result: StabilityAnalysis, cr: float) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
+    try:
+        return _run(args)
+    except InconsistentCrossings as exc:  # round-off in a degenerate case: say it, no traceback
+        raise CliError(str(exc)) from None
+
+
+def _run(args: argparse.Namespace) -> int:
     car = model_from_args(args)
     result = quarter_car_stability(car, args.tau_max)
     if args.json:
