@@ -269,7 +269,7 @@ def test_locus_refuses_beyond_reach_and_too_much_work():
     dde = quarter_car_dde(CAR_1300)
     with pytest.raises(ValueError, match="delays up to 5.17 s can be resolved"):
         root_locus(dde, np.linspace(0, 100, 50))
-    with pytest.raises(ValueError, match=r"more than the limit 100: use at most about \d+ delays"):
+    with pytest.raises(ValueError, match=r"more than the limit 25: use at most about \d+ delays"):
         root_locus(dde, np.linspace(0, 5, 1000))
     assert locus_work(dde, np.linspace(0, 5, 1000)) > MAX_LOCUS_WORK
 

@@ -17,10 +17,12 @@ __all__ = ["RootLocus", "root_locus", "locus_work", "MAX_LOCUS_WORK"]
 
 #: Most work a locus may take, in discretisations of the largest size (``MAX_NODES``
 #: Chebyshev nodes: one eigenvalue problem of order ``n (MAX_NODES + 1)``, about 2 s on
-#: one core for the quarter car); :func:`locus_work` estimates it before anything runs.
-MAX_LOCUS_WORK = 100.0
-#: Fixed cost of one delay (Newton, residuals, assignment), in the same unit.
-_POINT_WORK = 0.01
+#: one core for the quarter car), so about a minute; :func:`locus_work` estimates it
+#: before anything runs.
+MAX_LOCUS_WORK = 25.0
+#: Fixed cost of one delay (small discretisations, Newton, residuals, assignment),
+#: in the same unit (measured: 30-70 ms a delay below 0.1 s).
+_POINT_WORK = 0.02
 
 
 @dataclass(frozen=True)
