@@ -537,35 +537,8 @@ KNOWN_BAD = [
 ]
 
 #: Cases of KNOWN_BAD that fail before the fixes of issue 11 are merged (temporary).
-FAILING_NOW = {
-    "stability-tau-max-1e9": "unbounded memory (MemoryError under the 2 GB limit)",
-    "stability-tau-max-1e6": "MemoryError traceback",
-    "response-tau-1e9": "unbounded memory",
-    "sweep-huge-grid": "unbounded memory",
-    "control-gain-1e12": "MemoryError traceback",
-    "design-tau-1e9": "MemoryError traceback",
-    "control-tau-max-1e9": "MemoryError traceback",
-    "roots-locus-long": "about 12 s a point",
-    "roots-tau-100": "spectral verdict contradicts the crossings",
-    "roots-tau-1000": "spectral verdict contradicts the crossings",
-    "roots-tau-1e9": "spectral verdict contradicts the crossings",
-    "chart-unsprung-mass-1e-6": "no result within the timeout; failed spot checks, exit 0",
-    "stability-sprung-mass-1e308": "traceback",
-    "stability-unsprung-mass-1e-300": "traceback",
-    "stability-cr-1e300": "traceback",
-    "simulate-unsprung-mass-1e-300": "traceback",
-    "simulate-cr-1e300": "traceback",
-    "chart-huge-grid": "numpy cannot allocate",
-    "simulate-tau-empty-item": "accepted silently",
-    "response-tau-empty-item": "accepted silently",
-    "response-freq-empty-item": "accepted silently",
-    "timefreq-overlapping-bands": "accepted silently",
-    "config-unknown-table": "accepted silently",
-    "config-cr-and-adjustable-damping": "accepted silently",
-    "simulate-bump-start-past-end": "accepted silently",
-    "control-plot-without-chart": "accepted silently",
-    "simulate-profile-extra-column": "accepted silently",
-}
+#: Known cases that still fail (none: every listed input now gets a result or a one-line error).
+FAILING_NOW: dict[str, str] = {}
 
 
 def _known_cases():
