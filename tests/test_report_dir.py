@@ -100,7 +100,7 @@ def test_cli_names_the_foreign_files_and_how_to_proceed(tmp_path, capsys, monkey
     (out / "thesis.tex").write_text("precious")
     assert main(["reproduce", "--out", str(out), "--quiet"]) == 2
     err = capsys.readouterr().err
-    assert err.count("\n") == 1 and err.startswith("delaysusp: error:")
+    assert err.count("\n") == 1 and err.startswith("delaysusp reproduce: error:")
     assert "thesis.tex" in err and "move them out" in err and "--out" in err
     assert "report.html" not in err
     assert (out / "thesis.tex").read_text() == "precious"
