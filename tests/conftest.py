@@ -14,9 +14,15 @@ from pathlib import Path
 from typing import TYPE_CHECKING, NamedTuple
 
 import pytest
+from threadpoolctl import threadpool_limits
 
 if TYPE_CHECKING:
     from delaysusp.studies.paper import PaperStudy
+
+
+# One BLAS thread per test process: pytest-xdist already runs a worker per core, and the
+# many small eigenproblems (collocation, Routh, charts) only contend with more threads.
+_BLAS_LIMIT = threadpool_limits(1)
 
 
 class Reproduced(NamedTuple):
