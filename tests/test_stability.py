@@ -260,6 +260,8 @@ def test_count_at_astronomical_delays():
     n = a.unstable_roots_at(1e300)
     assert isinstance(n, int) and n > 10**300
     assert not a.is_stable_at(1e300) and not a.is_stable_at(1e12)
+    assert not a.is_stable_at(1.7e308)  # more periods than a float holds (was OverflowError)
+    assert quarter_car_stability(PAPER_TABLE2, 1.0).is_stable_at(1.7e308)  # c_r = 800: always
     # the floor formula itself: 2 (N1 - N2 + N3 - N4) with N_i ~ tau omega_i / 2 pi
     expected = 2 * sum(c.direction * c.omega for c in a.crossings) * 1e12 / (2 * math.pi)
     assert a.unstable_roots_at(1e12) == pytest.approx(expected, rel=1e-9)

@@ -362,7 +362,8 @@ class StabilityAnalysis:
             return False  # i omega is a root at every delay
         for c in self.crossings:
             k = c.delays_up_to(tau) - 1
-            if k >= 0 and _delay(c.theta, c.omega, k) == tau:
+            # (past 2**53 periods no float delay is tau_{i,k} itself: not compared)
+            if 0 <= k < 2**53 and _delay(c.theta, c.omega, k) == tau:
                 return False  # a root pair is on the imaginary axis
         if tau == 0.0:
             return self.tau0_stable
