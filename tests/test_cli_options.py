@@ -107,10 +107,10 @@ def test_model_law_and_road_messages_name_the_flags():
 
     _, sub = build_parser("simulate")
     args = sub["simulate"].parse_args([])
-    with pytest.raises(CliError, match="^--cr must be >= 0"):
+    with pytest.raises(CliError, match=r"^--cr must be in \[0, 1e\+07\] N\*s/m, got -1"):
         model_from_args(argparse.Namespace(**{**vars(args), "adjustable_damping": -1.0}))
     args.sprung_mass = 0.0
-    with pytest.raises(CliError, match="^--sprung-mass must be > 0"):
+    with pytest.raises(CliError, match=r"^--sprung-mass must be in \[0.001, 1e\+07\] kg, got 0"):
         model_from_args(args)
     assert set(MODEL_FLAGS) == {"sprung_mass", "unsprung_mass", "suspension_stiffness",
                                 "tire_stiffness", "base_damping", "adjustable_damping"}  # fmt: skip
