@@ -90,7 +90,7 @@ def add_model_options(parser: argparse.ArgumentParser) -> None:
             dest=p.name,
             type=number(minimum=0, exclusive=p.positive, unit=p.unit),
             default=getattr(PAPER_TABLE2, p.name),
-            help=f"{p.description} {p.symbol} [{p.unit}] (default: %(default)g)",
+            help=f"{p.description} {p.symbol} [{p.unit}], {p.bound} (default: %(default)g)",
         )
     group.add_argument(
         "--config",
@@ -111,10 +111,17 @@ def model_from_args(args: argparse.Namespace) -> QuarterCar:
 
 
 def add_output_options(parser: argparse.ArgumentParser, *, progress: bool = False) -> None:
-    """``--json`` and (for long jobs, ``progress=True``) ``--quiet``."""
+    """``--json`` and ``--quiet`` (every command takes it, so scripts can pass it to all).
+
+    ``progress=False``: the command is quick and draws no bar; ``--quiet`` is accepted.
+    """
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     if progress:
         add_quiet_option(parser)
+    else:
+        parser.add_argument(
+            "--quiet", action="store_true", help="accepted for uniformity (no progress bar here)"
+        )
 
 
 def add_quiet_option(parser: Target) -> None:

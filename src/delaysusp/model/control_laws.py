@@ -66,7 +66,11 @@ import numpy as np
 
 from .dde import LinearDDE
 from .force_law import ForceLaw, ForceLawKind
+from .parameters import parameter
 from .quarter_car import QuarterCar, quarter_car_dde
+
+#: Law fields -> their names in the parameter table (:mod:`delaysusp.model.parameters`).
+_TABLE_NAME = {"cr": "adjustable_damping", "hybrid_gain": "gain"}
 
 __all__ = [
     "ControlLaw",
@@ -158,6 +162,9 @@ class ControlLaw:
             value = float(value)
             if math.isnan(value) or (math.isinf(value) and f.name != "c_max"):
                 raise ValueError(f"{f.name} must be finite, got {value!r}")
+            if not (f.name == "c_max" and math.isinf(value)):  # c_max = inf: no upper band
+                # the range of the parameter table, so sweeps and design check what control does
+                value = parameter(_TABLE_NAME.get(f.name, f.name)).check(value)
             object.__setattr__(self, f.name, value)
         if self.c_min < 0:
             raise ValueError(f"c_min must be >= 0 [N*s/m], got {self.c_min!r}")
