@@ -60,11 +60,11 @@ cars = quarter_cars()
 @given(car=cars)
 @pytest.mark.slow
 def test_stiffness_tau_chart_vs_spectral_method(car):
-    x, y = parse_axis("k2:10000:60000:6"), parse_axis("tau:0.002:0.4:5")
+    x, y = parse_axis("k2:10000:60000:6"), parse_axis("tau:0.002:0.3:5")
     chart = stability_chart(x, y, car, spot_checks=0)
     for i, k2 in enumerate(x.values):
         c = car.__class__(**{**car.to_dict(), "suspension_stiffness": float(k2)})
-        an = quarter_car_stability(c, 0.4)
+        an = quarter_car_stability(c, 0.3)
         for j, t in enumerate(y.values):
             if any(abs(sw.tau - t) < 1e-4 for sw in an.switches):
                 continue

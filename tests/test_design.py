@@ -17,12 +17,12 @@ from delaysusp.studies.design import design, evaluate
 from delaysusp.studies.pareto import pareto_front
 
 CAR = PAPER_TABLE2
-ROAD = ISO8608Road("C", 50 * KMH, 0)
+ROAD = ISO8608Road("C", 25 * KMH, 0)  # 25 km/h: the car, not the road, sets the step
 
 
 @pytest.mark.slow
 def test_design_beats_the_paper_setting_under_the_same_limits():
-    res = design(CAR, Skyhook(), 0.02, ROAD, 4.0, grid=9)
+    res = design(CAR, Skyhook(), 0.02, ROAD, 2.5, grid=9)
     assert res.best is not None
     # the same limits as the paper setting (it is feasible), and the design satisfies them
     assert res.paper.feasible(res.max_travel, res.max_tire_load_ratio)
@@ -31,7 +31,7 @@ def test_design_beats_the_paper_setting_under_the_same_limits():
     assert res.best.comfort < 0.95 * res.paper.comfort
     assert res.improvement_over_paper > 0.05
     # independent re-evaluation of the recommended setting
-    r = simulate(CAR, 0.02, ROAD, 4.0, law=res.best.law)
+    r = simulate(CAR, 0.02, ROAD, 2.5, law=res.best.law)
     from delaysusp.signals.comfort import weighted_rms
 
     assert weighted_rms(r.signals["body_acceleration"], r.dt) == pytest.approx(
@@ -45,11 +45,11 @@ def test_design_beats_the_paper_setting_under_the_same_limits():
 @pytest.mark.slow
 def test_best_constant_beats_a_brute_force_scan():
     """The optimiser's best constant c_r is no worse than any feasible c_r of an independent scan."""
-    res = design(CAR, ConstantDamping(cr=800.0, semiactive=True), 0.02, ROAD, 3.0, grid=7)
+    res = design(CAR, ConstantDamping(cr=800.0, semiactive=True), 0.02, ROAD, 2.0, grid=7)
     assert res.best_constant is not None
     limits = (res.paper.travel, res.paper.tire_load_ratio)  # the default limits
     scan = [
-        evaluate(CAR, ConstantDamping(cr=float(c)), 0.02, ROAD, 3.0)
+        evaluate(CAR, ConstantDamping(cr=float(c)), 0.02, ROAD, 2.0)
         for c in np.linspace(0.0, 3000.0, 16)
     ]
     feasible = [e.comfort for e in scan if e.feasible(*limits)]

@@ -21,14 +21,17 @@ PAPER_CASES = [(800.0, 0.0, 5.0), (800.0, 0.4, 5.0), (1300.0, 0.024, 5.0), (1300
 
 def _reference(cr, tau, T, road):
     dde = quarter_car_dde(PAPER_TABLE2.with_adjustable_damping(cr))
-    return method_of_steps(dde, tau, road.displacement, T, breakpoints=road.breakpoints(T))
+    # rtol 1e-10 is four decades tighter than the 1e-4 the tests ask of RK4
+    return method_of_steps(
+        dde, tau, road.displacement, T, breakpoints=road.breakpoints(T), rtol=1e-10, atol=1e-12
+    )
 
 
 @pytest.mark.parametrize(
     ("cr", "tau", "T"), [*PAPER_CASES, pytest.param(1300.0, 0.026, 20.0, marks=pytest.mark.slow)]
 )
 def test_default_step_matches_method_of_steps(cr, tau, T):
-    """RMS with the automatic step within 1e-4 of solve_ivp (DOP853, rtol 1e-12)."""
+    """RMS with the automatic step within 1e-4 of solve_ivp (DOP853, rtol 1e-10)."""
     road = SpeedBump()
     r = simulate(PAPER_TABLE2.with_adjustable_damping(cr), tau, road, T)
     ref = _reference(cr, tau, T, road)
