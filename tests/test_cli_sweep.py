@@ -124,8 +124,8 @@ def test_control_compare_and_chart(tmp_path, capsys):
 @pytest.mark.slow
 def test_design_command_with_figure(tmp_path, capsys):
     png = tmp_path / "pareto.png"
-    argv = ["design", "--law", "skyhook", "--tau", "0.02", "--road", "iso8608", "--duration",
-            "2", "--grid", "3", "--plot", str(png), "--quiet"]  # fmt: skip
+    argv = ["design", "--law", "skyhook", "--tau", "0.02", "--road", "iso8608", "--speed", "25",
+            "--duration", "2", "--grid", "3", "--plot", str(png), "--quiet"]  # fmt: skip
     assert main(argv) == 0
     text = capsys.readouterr().out
     assert "recommended" in text and "improvement over the paper setting" in text
