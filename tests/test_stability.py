@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 from delaysusp.analysis.gain_intervals import (
@@ -272,18 +272,34 @@ def test_count_at_astronomical_delays():
     car=cars | cars.map(lambda c: c.with_adjustable_damping(c.base_damping)),
     factor=st.floats(1.0, 1e6),
 )
+@example(  # c_r = c2 with a triple root of F: +1, 0 and -1 at 7.7805 rad/s cancel
+    car=QuarterCar(
+        sprung_mass=150.0,
+        unsprung_mass=20.5,
+        suspension_stiffness=10000.0,
+        tire_stiffness=100000.0,
+        base_damping=3592.0,
+        adjustable_damping=3592.0,
+    ),
+    factor=1.0,
+)
 def test_no_stable_window_after_the_listing_horizon(car, factor):
     """The bound behind the cut: past the horizon at least one root stays unstable."""
     result = quarter_car_stability(car, 1e9)
     assert len(result.switches) <= 10_000
     if not result.delays_truncated:
         return
-    if any(c.direction for c in result.crossings):
+    # the count drifts by 2 sum(direction * omega) / 2 pi per second of delay
+    drift = sum(c.direction * c.omega for c in result.crossings)
+    if drift > 1e-6 * max(c.omega for c in result.crossings):
         assert result.windows_complete
         assert result.unstable_roots_at(result.listed_up_to * factor) > 0
-    else:  # only touching pairs (c_r = c2): the count never changes, marginal points go on
+    elif not any(c.direction for c in result.crossings):
+        # only touching pairs (c_r = c2): the count never changes, marginal points go on
         assert not result.windows_complete
         assert result.unstable_roots_at(result.listed_up_to * factor) == result.unstable_roots_tau0
+    else:  # crossings that cancel (a triple root of F at c_r = c2): windows may come back
+        assert not result.windows_complete
 
 
 def test_switch_limit_cuts_the_list_and_says_so(monkeypatch):
