@@ -107,12 +107,7 @@ def _linearly_stable(result: SimulationResult) -> bool:
 
 def _comfort(result: SimulationResult) -> float | None:
     """ISO 2631-1 W_k-weighted RMS body acceleration [m/s^2]; None if diverged or too short."""
-    from ..signals.comfort import weighted_rms
-
-    acc = result.signals.get("body_acceleration")
-    if result.diverged or acc is None or acc.size < 2:
-        return None
-    return weighted_rms(acc, result.dt)
+    return None if result.diverged else result.weighted_rms
 
 
 def run(args: argparse.Namespace) -> int:
@@ -121,11 +116,9 @@ def run(args: argparse.Namespace) -> int:
     taus = taus_from_args(args)
     dt = args.dt
     if dt is None and len(taus) > 1:  # one time axis for the figure and the CSV
-        from ..model.quarter_car import quarter_car_dde
-        from ..simulation.integrate import default_step
+        from ..simulation.simulate import step_for
 
-        dde = quarter_car_dde(car)
-        dt = min(default_step(dde, t, road.max_frequency, args.duration) for t in taus)
+        dt = min(step_for(car, None, t, road.max_frequency, args.duration) for t in taus)
     keep = True  # series are needed for the ISO 2631 weighting; one run's series are small
 
     results = []
