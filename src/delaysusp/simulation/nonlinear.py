@@ -45,16 +45,22 @@ past; 20 times faster than ``"point"``, needed for the Bouc--Wen damper's
 10 us steps). ``"auto"`` takes ``"point"`` (or ``"array"``) unless that would
 cost more than loading the cached kernel (0.3 s) or, before the kernel is in
 numba's cache, compiling it (3 s): no run waits for a compile the Python path
-would beat (:func:`_choose_compiled`). The tests check the paths against each
-other and against ``scipy.integrate.solve_ivp`` (method of steps over delay
-intervals, tight tolerances).
+would beat (:func:`~delaysusp.simulation.nonlinear_cost.choose_compiled`; the
+memory a run holds, :func:`~delaysusp.simulation.nonlinear_cost.run_bytes`, is
+bounded). The tests check the paths against each other and against
+``scipy.integrate.solve_ivp`` (method of steps over delay intervals, tight
+tolerances).
+
+The record of a run is :class:`~delaysusp.simulation.nonlinear_result.NonlinearSimulation`;
+the steady oscillation of a long run,
+:func:`~delaysusp.simulation.nonlinear_steady.simulated_steady_state` (both
+re-exported here).
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
@@ -72,6 +78,10 @@ from .integrate import (
     default_step,
     prepare_grid,
 )
+from .nonlinear_cost import POINT_COST as POINT_COST  # re-exported
+from .nonlinear_cost import choose_compiled, run_bytes
+from .nonlinear_result import NonlinearSimulation
+from .nonlinear_steady import simulated_steady_state
 
 __all__ = [
     "NonlinearSimulation",
@@ -87,92 +97,6 @@ DAMPER_RATE_STEP = 0.5
 
 History = Sequence[float] | np.ndarray | Callable[[float], Sequence[float]] | None
 Path = Literal["auto", "point", "array", "compiled"]
-#: Estimated cost of the Python-float path per step and state [s]: measured 13 us (0.38 s for
-#: the 4-state car's 7187 steps) on the shared 2-core machine, 35 us at a load of 6.
-POINT_COST = 1.2e-5
-
-
-@dataclass(frozen=True, eq=False)
-class NonlinearSimulation:
-    """One run of a :class:`~delaysusp.model.nonlinear.NonlinearDDE`.
-
-    Attributes
-    ----------
-    t : ndarray, shape (N,)
-        Uniform sample times ``k dt`` [s] of the valid solution (empty without series).
-    states : ndarray, shape (n, N)
-        States at ``t`` [SI].
-    outputs : ndarray, shape (p, N)
-        Outputs at ``t`` (right limits at input jumps) [SI].
-    output_names, state_names : tuple of str
-    rms, peak : dict of str -> float
-        ``sqrt((1/T) int_0^T y^2 dt)`` and ``max |y|`` per output over the valid window.
-    diverged : bool
-        A state became non-finite or exceeded ``state_bound``.
-    diverged_at : float or None
-        When [s].
-    dt : float
-        Uniform step [s].
-    delay : float
-        ``tau`` [s].
-    duration : float
-        Requested duration [s].
-    steps : int
-        RK4 steps completed.
-    road_displacement : ndarray, shape (N,)
-        The road input at ``t`` [m] (zeros on a flat road).
-    """
-
-    t: np.ndarray
-    states: np.ndarray
-    outputs: np.ndarray
-    output_names: tuple[str, ...]
-    state_names: tuple[str, ...]
-    rms: dict[str, float]
-    peak: dict[str, float]
-    diverged: bool
-    diverged_at: float | None
-    dt: float
-    delay: float
-    duration: float
-    steps: int
-    road_displacement: np.ndarray
-
-    @property
-    def t_end(self) -> float:
-        """End of the valid solution [s]."""
-        return self.diverged_at if self.diverged_at is not None else self.duration
-
-    def signal(self, name: str) -> np.ndarray:
-        """One output or state series by name."""
-        if name in self.output_names:
-            return self.outputs[self.output_names.index(name)]
-        if name in self.state_names:
-            return self.states[self.state_names.index(name)]
-        raise ValueError(
-            f"no signal {name!r}; outputs: {', '.join(self.output_names)}; "
-            f"states: {', '.join(self.state_names)}"
-        )
-
-    def to_dict(self, series: bool = False) -> dict:
-        """JSON-ready summary; ``series=True`` adds ``t``, the outputs and states."""
-        out = {
-            "tau_s": self.delay,
-            "duration_s": self.duration,
-            "dt_s": self.dt,
-            "steps": self.steps,
-            "rms": dict(self.rms),
-            "peak": dict(self.peak),
-            "diverged": self.diverged,
-            "diverged_at": self.diverged_at,
-        }
-        if series:
-            out["t"] = self.t.tolist()
-            out["signals"] = {
-                **{k: v.tolist() for k, v in zip(self.output_names, self.outputs, strict=True)},
-                **{k: v.tolist() for k, v in zip(self.state_names, self.states, strict=True)},
-            }
-        return out
 
 
 def _fastest_linear(system: NonlinearDDE) -> LinearDDE | None:
@@ -427,15 +351,9 @@ def simulate_nonlinear(
     compilable = const is not None and "damper" in system.metadata
     if path == "auto":
         path = "point" if system.point_rhs is not None else "array"
-        if compilable and _choose_compiled((N_est + 1) * n):
+        if compilable and choose_compiled((N_est + 1) * n):
             path = "compiled"
-    # estimated after the path is chosen: the compiled kernel fills preallocated arrays (X,
-    # Fs, Fe: 3n; Y and the outputs: 2p; the grid and its weights, with copies: 8 per step);
-    # the Python paths' lists of floats cost ~3x arrays of 6n + 3p + 4 per step
-    if path == "compiled":
-        need = 8 * (N_est + 1) * (3 * n + 2 * p + 8)
-    else:
-        need = 8 * (N_est + 1) * (6 * n + 3 * p + 4) * 3
+    need = run_bytes(path, N_est, n, p)  # after the path is chosen: theirs differ 6-fold
     if need > MAX_RUN_BYTES:
         raise ValueError(
             f"this run needs about {need / 1e9:.2g} GB ({N_est:.3g} steps of a {n}-state "
@@ -484,37 +402,6 @@ def simulate_nonlinear(
     Fea = np.array(Fe[:steps], dtype=float).reshape(-1, n)
     return _finish(system, tau, duration, t, uniform, h, ws_a, wm_a, we_a, phi,
                    Xa, Fsa, Fea, steps, diverged, output_series, const)  # fmt: skip
-
-
-def _kernel_cached() -> bool:
-    """Whether numba's cache holds the compiled damper kernel, newer than its source."""
-    import os
-    from pathlib import Path as _P
-
-    src = _P(__file__).with_name("_damper_kernel.py")
-    env = os.environ.get("NUMBA_CACHE_DIR")
-    dirs = list(_P(env).glob(f"{src.parent.name}_*")) if env else [src.parent / "__pycache__"]
-    stamp = src.stat().st_mtime
-    return any(
-        f.stat().st_mtime >= stamp for d in dirs for f in d.glob("_damper_kernel.rk4_damper-*.nbi")
-    )
-
-
-def _choose_compiled(work: int) -> bool:
-    """Compiled when the Python-float path would cost more than loading (or compiling) the kernel.
-
-    The budgets of :func:`delaysusp.simulation.integrate._choose_path`: 0.3 s
-    (import and load) with the kernel in numba's cache, 3 s (a compile) without;
-    once loaded in this process, always.
-    """
-    import sys
-
-    from .integrate import COMPILE_BUDGET, PYTHON_BUDGET
-
-    if "delaysusp.simulation._damper_kernel" in sys.modules:
-        return True
-    budget = PYTHON_BUDGET if _kernel_cached() else COMPILE_BUDGET
-    return work * POINT_COST > budget
 
 
 def _finish(system, tau, duration, t, uniform, h, ws_a, wm_a, we_a, phi, Xa, Fsa, Fea, steps,
@@ -663,39 +550,3 @@ def simulate_damper(
             float(np.max(signals["tire_load"])) / static if output_series and run.t.size else None
         ),
     )
-
-
-def simulated_steady_state(
-    system: NonlinearDDE, tau: float, duration: float, *, kick: float = 2.0, dt=None
-) -> tuple[dict[str, float], float | None]:
-    """Half peak-to-peak of each output and the period over the last quarter of a long run.
-
-    The run (:func:`simulate_nonlinear`, flat road)
-    starts from the equilibrium with the first velocity state kicked by ``kick``
-    [m/s] (2 m/s of wheel velocity asks 2600 N of a 1300 N*s/m damper: past a
-    2000 N limit at once, instead of a slow linear growth from a small start);
-    a run that decays gives amplitudes near 0 and period ``None``; a run that
-    diverges gives ``inf`` amplitudes and period ``None``. The cross-check of
-    :func:`~delaysusp.analysis.limit_cycle.limit_cycle_sweep`'s orbits.
-
-    Returns
-    -------
-    (dict of str -> float, float or None)
-    """
-    x0 = np.array(system.equilibrium, float)
-    x0[min(2, system.n - 1)] += kick
-    sim = simulate_nonlinear(system, tau, duration, history=x0, dt=dt)
-    if sim.diverged:
-        return {k: math.inf for k in system.output_names}, None
-    keep = sim.t >= 0.75 * sim.t[-1]
-    y = sim.outputs[:, keep]
-    amp = {
-        k: 0.5 * float(row.max() - row.min()) for k, row in zip(system.output_names, y, strict=True)
-    }
-    ref = y[1] - y[1].mean() if system.p > 1 else y[0] - y[0].mean()
-    t = sim.t[keep]
-    up = np.nonzero((ref[:-1] < 0) & (ref[1:] >= 0))[0]
-    if len(up) < 3 or np.ptp(ref) < 1e-12:
-        return amp, None
-    cross = t[up] - ref[up] * (t[up + 1] - t[up]) / (ref[up + 1] - ref[up])
-    return amp, float((cross[-1] - cross[0]) / (len(cross) - 1))
