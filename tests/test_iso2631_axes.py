@@ -10,7 +10,7 @@ import pytest
 
 from delaysusp.cli import main
 from delaysusp.signals import comfort
-from delaysusp.signals._wk_filter import ss_filter
+from delaysusp.signals.modal_filter import modal_filter
 
 # W_d (horizontal) weighting factors of ISO 2631-1:1997 Table 3 at the nominal
 # one-third-octave frequencies [Hz], as reproduced (x 1/1000) in the lookup table
@@ -124,7 +124,7 @@ def test_sine_through_each_filter_has_rms_gain_times_amplitude_over_sqrt2(name, 
     dt, amplitude = 1.0 / 500.0, 2.0
     t = np.arange(int(40.0 / dt)) * dt
     a = amplitude * np.sin(2 * np.pi * f * t)
-    y = ss_filter(*comfort.weighting_discrete(dt, name), a)
+    y = modal_filter(*comfort.weighting_modes(name), a, dt)
     # after the transient (0.4 Hz high pass, Q 0.71: e-folding ~0.6 s), whole periods
     periods = int(20.0 * f)
     tail = y[-int(round(periods / f / dt)) :]
@@ -134,24 +134,26 @@ def test_sine_through_each_filter_has_rms_gain_times_amplitude_over_sqrt2(name, 
 
 
 @pytest.mark.parametrize("name", ["W_k", "W_d", "W_e"])
-def test_compiled_filter_matches_scipy_for_every_weighting(name):
-    # scipy's own FOH discretisation (dlsim) to 1e-9 on a broadband record; the
-    # analogue reference (lsim) to 1e-6 on a smooth one (on white noise lsim
-    # differs by ~1e-5 for W_k as well: its own input interpolation)
+def test_modal_filter_matches_scipy_for_every_weighting(name):
+    # the analogue reference (lsim) to 1e-9; scipy's own FOH discretisation (dlsim)
+    # to 1e-7: cont2discrete on the controller canonical form carries ~1e-8 itself
     sps = pytest.importorskip("scipy.signal")
     dt = 2e-3
     rng = np.random.default_rng(3)
     t = np.arange(int(8.0 / dt)) * dt
     a = np.sin(2 * np.pi * 0.9 * t) + 0.2 * rng.normal(size=t.size)
+    a[0] = 0.0  # dlsim's zero state is the shifted FOH state x - Gamma2 u: rest only if u[0] = 0
     *sysd, _ = sps.cont2discrete(
         sps.tf2ss(*comfort.weighting_transfer_function(name)), dt, method="foh"
     )
     _, y, _ = sps.dlsim((*sysd, dt), a)
     ref = float(np.sqrt(np.mean(y[:, 0] ** 2)))
-    assert comfort.weighted_rms_fast(a, dt, weighting=name) == pytest.approx(ref, rel=1e-9)
+    assert comfort.weighted_rms_fast(a, dt, weighting=name) == pytest.approx(ref, rel=1e-7)
+    exact = comfort.weighted_rms(a, dt, weighting=name)
+    assert comfort.weighted_rms_fast(a, dt, weighting=name) == pytest.approx(exact, rel=1e-9)
     smooth = np.sin(2 * np.pi * 0.9 * t) + 0.3 * np.sin(2 * np.pi * 7.0 * t)
     ref = comfort.weighted_rms(smooth, dt, weighting=name)
-    assert comfort.weighted_rms_fast(smooth, dt, weighting=name) == pytest.approx(ref, rel=1e-6)
+    assert comfort.weighted_rms_fast(smooth, dt, weighting=name) == pytest.approx(ref, rel=1e-9)
 
 
 def test_unknown_weighting_is_refused():

@@ -23,7 +23,7 @@ from delaysusp.signals import comfort
 
 SRC = Path(__file__).resolve().parents[1] / "src"
 #: Heavy modules a fast command must not load (each costs 0.2-0.5 s of imports).
-HEAVY = ("scipy.signal", "scipy.optimize", "scipy.linalg", "tqdm", "matplotlib")
+HEAVY = ("scipy.signal", "scipy.optimize", "scipy.linalg", "tqdm", "matplotlib", "numba")
 
 
 def _loaded_after(code: str) -> dict:
@@ -61,6 +61,13 @@ def test_simulation_comfort_needs_no_scipy_signal():
     )
     loaded = _loaded_after(code)
     assert not loaded["scipy.signal"] and not loaded["scipy.optimize"] and not loaded["tqdm"]
+
+
+def test_simulate_json_loads_neither_numba_nor_scipy():
+    """Issue 14: a single ``simulate --json`` (the block path and the modal W_k filter) is numpy only."""
+    argv = ["simulate", "--tau", "0.02", "--cr", "1300", "--duration", "5", "--json"]
+    loaded = _loaded_after(f"from delaysusp.cli import main; main({argv!r})")
+    assert not any(loaded.values()), loaded
 
 
 def test_progress_bar_imports_tqdm_only_when_drawn():
@@ -105,11 +112,15 @@ def test_weighted_rms_fast_equals_scipy_discretized_filter(dt):
     rng = np.random.default_rng(7)  # random vibration plus a bump: broadband and transient
     t = np.arange(int(8.0 / dt)) * dt
     a = rng.normal(size=t.size) + 3.0 * np.exp(-(((t - 2.0) / 0.05) ** 2))
+    # dlsim's zero state is the shifted FOH state x - Gamma2 u: rest only where u[0] = 0
+    a[0] = 0.0
     ss = sps.tf2ss(*comfort.wk_transfer_function())
     *sysd, _ = sps.cont2discrete(ss, dt, method="foh")
     _, y, _ = sps.dlsim((*sysd, dt), a)
     ref = float(np.sqrt(np.mean(y[:, 0] ** 2)))
-    assert comfort.weighted_rms_fast(a, dt) == pytest.approx(ref, rel=1e-9)
+    # cont2discrete on the 8th-order controller canonical form carries ~1e-8 itself
+    assert comfort.weighted_rms_fast(a, dt) == pytest.approx(ref, rel=1e-7)
+    assert comfort.weighted_rms_fast(a, dt) == pytest.approx(comfort.weighted_rms(a, dt), rel=1e-9)
 
 
 # ---------------------------------------------------------------------------

@@ -29,10 +29,12 @@ vibration total value is the root sum of squares of the point values
 
 :mod:`scipy.signal` is imported only by :func:`weighted_rms`, the reference
 filter: it costs about 0.5 s of imports, more than a whole ``simulate`` run.
-:func:`weighting_discrete`, used by every simulation, builds the same state
-space and the same first-order-hold discretization as ``scipy.signal.tf2ss``
-and ``scipy.signal.cont2discrete(method="foh")`` with numpy and
-:func:`scipy.linalg.expm` (``tests/test_startup.py`` compares them).
+:func:`weighted_rms_fast`, used by every simulation, filters mode by mode in
+numpy (:func:`weighting_modes`, :mod:`delaysusp.signals.modal_filter`), exact
+for the same piecewise-linear input. :func:`weighting_discrete` gives the
+first-order-hold state space of ``scipy.signal.tf2ss`` and
+``scipy.signal.cont2discrete(method="foh")`` (``tests/test_startup.py``
+compares them).
 
 References
 ----------
@@ -53,6 +55,8 @@ from typing import Literal
 
 import numpy as np
 
+from .modal_filter import modal_filter
+
 __all__ = [
     "Weighting",
     "Axis",
@@ -64,6 +68,7 @@ __all__ = [
     "frequency_weighting",
     "weighting_state_space",
     "weighting_discrete",
+    "weighting_modes",
     "wk_weighting",
     "wk_transfer_function",
     "wk_state_space",
@@ -162,7 +167,8 @@ def _parameters(weighting: str) -> dict[str, float]:
 
 
 @functools.lru_cache(maxsize=8)
-def _transfer_function(weighting: str) -> tuple[np.ndarray, np.ndarray]:
+def _sections(weighting: str) -> list[tuple[np.ndarray, np.ndarray]]:
+    """The four factors ``(num, den)`` of the weighting (descending powers of s [rad/s])."""
     p = _parameters(weighting)
     w1, w2, w3, w4, w5, w6 = (2 * math.pi * p[k] for k in ("f1", "f2", "f3", "f4", "f5", "f6"))
     q1, q4, q5, q6 = p["Q1"], p["Q4"], p["Q5"], p["Q6"]
@@ -170,15 +176,45 @@ def _transfer_function(weighting: str) -> tuple[np.ndarray, np.ndarray]:
     num_l, den_l = [w2**2], [1.0, w2 / q1, w2**2]  # eq. (A.2)
     num_t, den_t = [1.0 / w3, 1.0], [1.0 / w4**2, 1.0 / (q4 * w4), 1.0]  # eq. (A.3)
     if math.isinf(w5):  # no upward step: H_s = 1 (W_d, W_e)
-        num_s, den_s = np.array([1.0]), [1.0]
+        num_s, den_s = [1.0], [1.0]
     else:  # eq. (A.4), unit gain at high frequency as Table 3 (|W_k(6.3 Hz)| = 1.054)
         gain_s = (w5 / w6) ** 2
-        num_s = gain_s * np.array([1.0 / w5**2, 1.0 / (q5 * w5), 1.0])
+        num_s = list(gain_s * np.array([1.0 / w5**2, 1.0 / (q5 * w5), 1.0]))
         den_s = [1.0 / w6**2, 1.0 / (q6 * w6), 1.0]
-    num = np.polymul(np.polymul(num_h, num_l), np.polymul(num_t, num_s))
-    den = np.polymul(np.polymul(den_h, den_l), np.polymul(den_t, den_s))
+    pairs = ((num_h, den_h), (num_l, den_l), (num_t, den_t), (num_s, den_s))
+    return [(np.array(n, dtype=float), np.array(d, dtype=float)) for n, d in pairs]
+
+
+@functools.lru_cache(maxsize=8)
+def _transfer_function(weighting: str) -> tuple[np.ndarray, np.ndarray]:
+    num, den = np.array([1.0]), np.array([1.0])
+    for num_j, den_j in _sections(weighting):
+        num, den = np.polymul(num, num_j), np.polymul(den, den_j)
     num.flags.writeable = den.flags.writeable = False  # cached: shared by every caller
     return num, den
+
+
+@functools.lru_cache(maxsize=8)
+def weighting_modes(weighting: Weighting = "W_k") -> tuple[np.ndarray, np.ndarray]:
+    """Poles [rad/s] and residues [rad/s] of W(s), factor by factor (partial fractions).
+
+    ``W(s) = sum_i r_i / (s - p_i)``: every weighting is strictly proper with
+    simple poles, two per second-order factor. Each pole comes from its own
+    quadratic and each residue ``r_k = N(p_k) / (lead * prod_{i != k} (p_k - p_i))``
+    from the factors, which keeps them accurate to rounding where the roots
+    of the expanded 8th-order polynomial would not be.
+    """
+    sections = _sections(weighting)
+    poles = np.concatenate([np.roots(den) for _, den in sections if den.size > 1])
+    lead = math.prod(float(den[0]) for _, den in sections)
+    numerator = np.ones(poles.size, dtype=complex)
+    for num, _ in sections:
+        numerator *= np.polyval(num, poles)
+    gaps = poles[:, None] - poles[None, :]
+    np.fill_diagonal(gaps, 1.0)
+    residues = numerator / (lead * np.prod(gaps, axis=1))
+    poles.flags.writeable = residues.flags.writeable = False
+    return poles, residues
 
 
 def weighting_transfer_function(weighting: Weighting = "W_k") -> tuple[np.ndarray, np.ndarray]:
@@ -355,17 +391,17 @@ def wk_state_space() -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
 
 
 def weighted_rms_fast(acceleration, dt: float, *, weighting: Weighting = "W_k") -> float:
-    """:func:`weighted_rms` by a compiled recursive filter (same result, far faster).
+    """:func:`weighted_rms` without :mod:`scipy.signal`: the same result, far faster.
 
-    Uses :func:`weighting_discrete`; for sweeps and optimisation loops.
-    Arguments, unit of ``a_w`` and errors as :func:`weighted_rms`: ``dt`` is
-    the time step [s].
+    The weighting is applied mode by mode (:func:`weighting_modes`,
+    :func:`delaysusp.signals.modal_filter.modal_filter`), exactly for a
+    piecewise-linear input as :func:`weighted_rms`, in numpy only; for single
+    runs, sweeps and optimisation loops. Arguments, unit of ``a_w`` and errors
+    as :func:`weighted_rms`: ``dt`` is the time step [s].
     """
     a = _check_record(acceleration, dt)
-    _parameters(weighting)
-    from ._wk_filter import ss_filter  # numba: imported on first use
-
-    y = ss_filter(*weighting_discrete(float(dt), weighting), np.ascontiguousarray(a))
+    poles, residues = weighting_modes(weighting)
+    y = modal_filter(poles, residues, a, float(dt))
     return float(np.sqrt(np.mean(y**2)))
 
 

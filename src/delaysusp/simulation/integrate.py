@@ -121,7 +121,7 @@ MAX_RUN_BYTES = 1_500_000_000
 #: Delays [s]: one number (every delay equal), a sequence in ``dde.delay_names`` order,
 #: or a mapping from delay name to value.
 Delays = float | Sequence[float] | Mapping[str, float]
-Method = Literal["auto", "compiled", "python", "reference"]
+Method = Literal["auto", "compiled", "blocks", "python", "reference"]
 #: Uncompiled work [s] a process does before :func:`_choose_path` switches to the kernel:
 #: about what importing numba and loading the cached kernel costs (measured 0.3 s).
 PYTHON_BUDGET = 0.3
@@ -370,11 +370,16 @@ def integrate_dde(
         Divergence threshold on ``|x_k|`` [SI], at most ``MAX_STATE_BOUND``.
     store : bool
         Keep outputs at every node (``Trajectory.y``); indices are always computed.
-    method : {"auto", "compiled", "python", "reference"}
-        The one-run numba kernel, the uncompiled path (:mod:`delaysusp.simulation._pypath`,
-        plain Python floats, no numba import), the plain-numpy reference path,
-        or ``"auto"``: uncompiled for short runs until the process has spent
-        about the kernel's load time on them (:func:`_choose_path`), compiled after.
+    method : {"auto", "compiled", "blocks", "python", "reference"}
+        The one-run numba kernel; the uncompiled linear path
+        (:mod:`delaysusp.simulation._blockpath`, a block of steps per numpy
+        call: runs without force laws whose delays are all positive and at
+        least a step long; other runs go to ``"python"``); the uncompiled path
+        (:mod:`delaysusp.simulation._pypath`, plain Python floats, no numba
+        import); the plain-numpy reference path; or ``"auto"``: uncompiled
+        (``"blocks"`` where it applies, else ``"python"``) for short runs until
+        the process has spent about the kernel's load time on them
+        (:func:`_choose_path`), compiled after.
     grid : tuple, optional
         A precomputed :func:`prepare_grid` result (batch reuse), for the same delays.
 
@@ -412,7 +417,17 @@ def integrate_dde(
         )
     if method == "auto":
         method = _choose_path(N, op)
-    if method == "python":
+        if method == "python":
+            method = "blocks"
+    out = None
+    if method == "blocks":
+        from ._blockpath import integrate_blocks
+
+        out = integrate_blocks(op, taus, grid, phi, float(state_bound), bool(store))
+        method = "python" if out is None else method
+    if out is not None:
+        X, Y, sumsq, peak, steps, diverged = out
+    elif method == "python":
         from ._pypath import integrate_python
 
         X, Y, sumsq, peak, steps, diverged = integrate_python(
