@@ -70,8 +70,8 @@ def test_weighted_rms_rejects_bad_input():
 
 
 @pytest.mark.parametrize("dt", [1e-3, 7e-4, 5e-3])
-def test_compiled_filter_matches_lsim(dt):
-    # the deliberate pair: FOH state space in signals/_wk_filter.py vs scipy.signal.lsim
+def test_fast_filter_matches_lsim(dt):
+    # the deliberate pair: the modal filter (signals/modal_filter.py) vs scipy.signal.lsim
     t = np.arange(0.0, 8.0, dt)
     rng = np.random.default_rng(7)
     a = (
@@ -79,4 +79,4 @@ def test_compiled_filter_matches_lsim(dt):
         + 0.5 * np.sin(2 * np.pi * 11.0 * t)
         + 0.1 * rng.normal(size=t.size)
     )
-    assert weighted_rms_fast(a, dt) == pytest.approx(weighted_rms(a, dt), rel=1e-6)
+    assert weighted_rms_fast(a, dt) == pytest.approx(weighted_rms(a, dt), rel=1e-9)
