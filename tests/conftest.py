@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import contextlib
 import io
+import os
 import time
 from pathlib import Path
 from typing import TYPE_CHECKING, NamedTuple
@@ -23,6 +24,9 @@ if TYPE_CHECKING:
 # One BLAS thread per test process: pytest-xdist already runs a worker per core, and the
 # many small eigenproblems (collocation, Routh, charts) only contend with more threads.
 _BLAS_LIMIT = threadpool_limits(1)
+# No detached numba compiles behind the suite's back (CI starts with empty kernel caches,
+# so every new pattern would start one); tests/test_background_compile.py turns it on.
+os.environ.setdefault("DELAYSUSP_BACKGROUND_COMPILE", "0")
 
 
 class Reproduced(NamedTuple):

@@ -255,7 +255,7 @@ def resolve_law_delays(
     return delays, np.array(out, dtype=float)
 
 
-def _choose_path(N: int, op: _operator.Operator) -> Method:
+def _choose_path(N: int, op: _operator.Operator, taus=()) -> Method:
     """``"python"`` while the uncompiled runs of this process cost less than loading the kernel.
 
     Once numba is imported and this system's kernel is cached (or loaded), or a
@@ -264,9 +264,13 @@ def _choose_path(N: int, op: _operator.Operator) -> Method:
     after its first runs, a single short run never imports numba. While
     numba's cache holds no kernel for the system's pattern
     (:func:`delaysusp.simulation._codegen.is_cached`; first run after
-    installation, a new system, a fresh ``NUMBA_CACHE_DIR``) the budget is
-    :data:`COMPILE_BUDGET`, what compiling it would cost: no run waits for a
-    compile that the uncompiled path would beat.
+    installation, a new system, a fresh ``NUMBA_CACHE_DIR``), passing
+    :data:`PYTHON_BUDGET` starts the compile in a background process
+    (:mod:`delaysusp.simulation._background`) and the runs stay uncompiled
+    until it is cached; only a single run that alone would cost the
+    uncompiled path more than :data:`COMPILE_BUDGET` (what compiling costs)
+    compiles in the foreground. No run waits for a compile that the
+    uncompiled path would beat.
     """
     from . import _codegen
     from ._pypath import COST_PER_TERM
@@ -276,9 +280,15 @@ def _choose_path(N: int, op: _operator.Operator) -> Method:
         return "compiled"
     nnz = sum(int(np.count_nonzero(M)) for M in (op.state, op.output, op.law_rows))
     cost = N * nnz * COST_PER_TERM
-    budget = PYTHON_BUDGET if cached else COMPILE_BUDGET
-    if _python_spent[0] + cost > budget:
+    if cached:
+        if _python_spent[0] + cost > PYTHON_BUDGET:
+            return "compiled"
+    elif cost > COMPILE_BUDGET:
         return "compiled"
+    elif _python_spent[0] + cost > PYTHON_BUDGET:
+        from ._background import compile_in_background
+
+        compile_in_background(op, taus)
     _python_spent[0] += cost
     return "python"
 
@@ -418,7 +428,7 @@ def integrate_dde(
             f"at most {MAX_RUN_BYTES / 1e9:.2g} GB: pass a larger dt or a shorter duration"
         )
     if method == "auto":
-        method = _choose_path(N, op)
+        method = _choose_path(N, op, taus)
         if method == "python":
             method = "blocks"
     out = None
