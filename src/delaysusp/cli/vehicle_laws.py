@@ -23,6 +23,7 @@ __all__ = [
     "vehicle_axis",
     "without_cr",
     "law_dict",
+    "VEHICLE_LAW_FIELDS",
     "ride_dict",
     "describe_ride",
     "describe_law",
@@ -67,12 +68,29 @@ def without_cr(args: argparse.Namespace) -> argparse.Namespace:
     return copy
 
 
+#: Fields of a law that the flags set for the whole vehicle (``--law``, ``--c-min``,
+#: ``--c-max``, ``--damper``): the top level of :func:`law_dict` for a law per damper.
+VEHICLE_LAW_FIELDS = ("law", "c_min", "c_max", "semiactive")
+
+
 def law_dict(law) -> dict:
-    """JSON of one law or of each damper's."""
+    """JSON of one law, or of a law per damper.
+
+    One law (every damper alike): its ``to_dict()``. A law per damper: each
+    damper's ``to_dict()`` under ``per_damper`` (by damper name), and at the
+    top level only the fields of :data:`VEHICLE_LAW_FIELDS` that every damper
+    shares; a damper's own fields (``cr``, ``formula``, ...) are only its own.
+    """
     if isinstance(law, ControlLaw):
         return law.to_dict()
-    first = next(iter(law.values()))
-    return {**first.to_dict(), "per_damper": {k: v.to_dict() for k, v in law.items()}}
+    each = {name: lw.to_dict() for name, lw in law.items()}
+    first, *rest = each.values()
+    shared = {
+        f: first[f]
+        for f in VEHICLE_LAW_FIELDS
+        if f in first and all(d.get(f) == first[f] for d in rest)
+    }
+    return {**shared, "per_damper": each}
 
 
 def ride_dict(result) -> dict:
