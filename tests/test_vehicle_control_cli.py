@@ -5,6 +5,11 @@
   holds only what the flags set for the whole vehicle. Checked on a half car whose
   front and rear ``c_r`` differ, against the ``--param`` values given.
 * The keys issue #13 names stay where they are.
+* A vehicle ride is sized before it allocates (``VehiclePlant.ride_size``): the
+  estimate bounds the peak that ``tracemalloc`` measures on real rides (and is
+  within 2x of it), a ride over the byte budget is refused before it allocates,
+  and ``control``, ``sweep`` and ``design --model full-car --duration 600`` (2 GB,
+  accepted before) exit 2 with one line naming ``--duration`` and the limit.
 """
 
 from __future__ import annotations
@@ -12,12 +17,18 @@ from __future__ import annotations
 import contextlib
 import io
 import json
+import time
+import tracemalloc
 
 import pytest
 
 from delaysusp.cli import main
 from delaysusp.cli.vehicle_laws import VEHICLE_LAW_FIELDS, law_dict
 from delaysusp.model.control_laws import ConstantDamping, Skyhook
+from delaysusp.model.roads import SpeedBump
+from delaysusp.studies import vehicle_control
+from delaysusp.studies.sweep import SweepSpec
+from delaysusp.studies.vehicle_control import VehiclePlant
 
 FRONT, REAR = 1200.0, 1800.0  # [N*s/m], distinct so the first damper's c_r cannot pass as both
 
@@ -92,3 +103,112 @@ def test_text_output_names_the_per_damper_gain():
     )  # fmt: skip
     assert status == 0
     assert "per damper" in out
+
+
+# --- the byte budget of a vehicle ride -----------------------------------------------------
+
+SEMIACTIVE = Skyhook(2500.0, semiactive=True)  # four force laws on the full car
+IDEAL = Skyhook(2500.0, semiactive=False)  # a linear closed loop
+
+
+def _peak(fn) -> int:
+    """Peak bytes ``fn()`` allocates (numpy's buffers are traced too)."""
+    tracemalloc.start()
+    try:
+        fn()
+        return tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+
+
+@pytest.mark.parametrize("preset", ["half-car", "full-car"])
+@pytest.mark.parametrize("law", [SEMIACTIVE, IDEAL], ids=["semiactive", "ideal"])
+@pytest.mark.parametrize("series", [True, False], ids=["series", "indices"])
+def test_ride_size_bounds_the_measured_peak(preset, law, series):
+    plant = VehiclePlant.from_preset(preset)
+    road, delays, duration = SpeedBump(), plant.delays(0.01), 20.0
+    plant.ride(law, delays, road, 1.0, output_series=series)  # compile and warm the caches
+    dt = plant.step(law, delays, road, duration)
+    size = plant.ride_size(duration, dt, output_series=series)
+    peak = _peak(lambda: plant.ride(law, delays, road, duration, dt, output_series=series))
+    assert size.steps > 20_000  # the series dominate the fixed costs
+    assert peak <= size.bytes <= 2 * peak, (peak, size.bytes)
+
+
+def test_a_ride_over_the_budget_is_refused_before_it_allocates(monkeypatch):
+    """With the budget at 20 MB, a 30 s full-car ride (about 37 MB) is refused at once."""
+    plant = VehiclePlant.from_preset("full-car")
+    road, delays = SpeedBump(), plant.delays(0.01)
+    plant.ride(SEMIACTIVE, delays, road, 1.0)
+    monkeypatch.setattr(vehicle_control, "MAX_RUN_BYTES", 20_000_000)
+    errors = []
+
+    def ride():
+        try:
+            plant.ride(SEMIACTIVE, delays, road, 30.0)
+        except ValueError as exc:
+            errors.append(str(exc))
+
+    peak = _peak(ride)
+    assert errors and "at most 0.02 GB" in errors[0] and "shorter duration" in errors[0]
+    assert peak < 1_000_000  # nothing of the ride's size was allocated
+    size = plant.ride_size(30.0, plant.step(SEMIACTIVE, delays, road, 30.0))
+    assert size.bytes > 20_000_000 >= (size.max_duration / size.dt + 1) * size.bytes_per_node
+
+
+def test_max_duration_fits_the_budget():
+    plant = VehiclePlant.from_preset("full-car")
+    size = plant.ride_size(600.0, 3e-4)
+    assert size.bytes > size.limit
+    plant.ride_size(size.max_duration, 3e-4).check()  # the longest ride the message offers
+    with pytest.raises(ValueError, match="shorter duration"):
+        plant.ride_size(size.max_duration + 2 * size.dt, 3e-4).check()
+
+
+@pytest.mark.parametrize("dt", [0.0, -1e-3, float("nan"), float("inf")])
+def test_ride_size_refuses_a_bad_step(dt):
+    with pytest.raises(ValueError, match="dt must be finite and > 0"):
+        VehiclePlant.from_preset("half-car").ride_size(1.0, dt)
+
+
+def test_an_absurd_ride_is_sized_without_overflow():
+    size = VehiclePlant.from_preset("full-car").ride_size(1e300, 1e-300)
+    with pytest.raises(ValueError, match="at most 1.5 GB"):
+        size.check()
+
+
+LONG = ["--model", "full-car", "--duration", "600", "--quiet"]
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["control", "--law", "skyhook", "--gain", "2500", "--json"],
+        ["control", "--law", "skyhook", "--gain", "2500", "--damper", "semiactive"],
+        ["sweep", "--law", "skyhook", "--x", "gain:1000:3000:2", "--y", "tau:0:0.02:2",
+         "--out", "{tmp}/s.csv", "--workers", "1"],
+        ["design", "--law", "skyhook", "--grid", "3", "--workers", "1"],
+    ],
+    ids=["control-json", "control-text", "sweep", "design"],
+)  # fmt: skip
+def test_cli_refuses_a_600_s_full_car_ride_in_one_line(tmp_path, argv):
+    argv = [a.replace("{tmp}", str(tmp_path)) for a in argv]
+    t0 = time.perf_counter()
+    status, out, err = _run([*argv, *LONG])
+    assert status == 2
+    assert err.count("\n") == 1 and "Traceback" not in err
+    assert "--duration" in err and "at most 1.5 GB" in err
+    assert time.perf_counter() - t0 < 10  # refused, not run (the run took 19 s and 2.1 GB)
+    assert not (tmp_path / "s.csv").exists()  # the sweep refused before writing
+
+
+def test_sweep_spec_refuses_at_construction():
+    plant = VehiclePlant.from_preset("full-car")
+    from delaysusp.model.axes import parse_axis
+
+    with pytest.raises(ValueError, match="at most 1.5 GB"):
+        SweepSpec(
+            parse_axis("gain:1000:3000:2", control=True),
+            parse_axis("tau:0:0.02:2", control=True),
+            plant, SEMIACTIVE, SpeedBump(), 600.0,
+        )  # fmt: skip

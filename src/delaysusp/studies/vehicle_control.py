@@ -16,6 +16,11 @@ name (``rms_front_suspension_travel``, ``peak_rear_tire_load``, ...), the ISO
 ``aw_pitch_acceleration``, ``aw_seat_acceleration``; W_k vertical, W_e for
 pitch and roll, :func:`~delaysusp.signals.comfort.seat_comfort`), the point
 vibration total value ``point_vtv``, divergence and step.
+
+Every ride is sized before anything is allocated (:meth:`VehiclePlant.ride_size`):
+its nodes times the bytes each node holds, the integrator's arrays and the
+series the ride keeps, refused above the byte budget of every other run
+(:data:`~delaysusp.simulation.integrate.MAX_RUN_BYTES`), the limit stated.
 """
 
 from __future__ import annotations
@@ -29,13 +34,68 @@ from ..analysis.law_stability import VehicleLawStability, vehicle_law_stability
 from ..model.roads import Road
 from ..model.vehicle import VehicleModel, preset
 from ..model.vehicle.control import LawAssignment, stiffest_closed_loop, vehicle_closed_loop
-from ..simulation.integrate import DEFAULT_STATE_BOUND, default_step
+from ..simulation.integrate import DEFAULT_STATE_BOUND, MAX_RUN_BYTES, default_step
 from ..simulation.system import SystemResult, simulate_system
 
-__all__ = ["VehiclePlant", "ride_indices", "ride_index_columns", "ride_index_units", "GRAVITY"]
+__all__ = [
+    "VehiclePlant",
+    "RideSize",
+    "ride_indices",
+    "ride_index_columns",
+    "ride_index_units",
+    "GRAVITY",
+]
 
 #: Standard gravity [m/s^2] (as ``QuarterCar.static_tire_load``).
 GRAVITY = 9.80665
+
+
+@dataclass(frozen=True)
+class RideSize:
+    """The size of one ride, estimated before it allocates anything.
+
+    Attributes
+    ----------
+    steps : int
+        Uniform RK4 steps ``ceil(duration / dt)`` (the few breakpoint nodes aside).
+    dt : float
+        The step [s].
+    bytes_per_node : int
+        Memory each node holds [bytes] (:meth:`VehiclePlant.ride_size`).
+    bytes : int
+        ``(steps + 1) * bytes_per_node`` [bytes].
+    limit : int
+        The budget [bytes], :data:`~delaysusp.simulation.integrate.MAX_RUN_BYTES`.
+    """
+
+    steps: int
+    dt: float
+    bytes_per_node: int
+    bytes: int
+    limit: int
+
+    @property
+    def max_duration(self) -> float:
+        """The longest ride [s] within :attr:`limit` at this step."""
+        return (self.limit // self.bytes_per_node - 1) * self.dt
+
+    def check(self) -> None:
+        """Refuse a ride above :attr:`limit`: one line with the need, the limit and the way out."""
+        if self.bytes > self.limit:
+            raise ValueError(
+                f"this ride needs about {self.bytes / 1e9:.2g} GB ({self.steps:.3g} steps of "
+                f"{self.dt:.3g} s); at most {self.limit / 1e9:.2g} GB: pass a shorter duration "
+                f"(at most {self.max_duration:.4g} s at this step)"
+            )
+
+    def to_dict(self) -> dict:
+        return {
+            "steps": self.steps,
+            "dt_s": self.dt,
+            "bytes_per_node": self.bytes_per_node,
+            "bytes": self.bytes,
+            "limit_bytes": self.limit,
+        }
 
 
 @dataclass(frozen=True, eq=False)
@@ -145,11 +205,13 @@ class VehiclePlant:
         Ideal linear laws are their :class:`~delaysusp.model.dde.LinearDDE`;
         semi-active and switching laws one force law per damper on its own
         delay. ``output_series`` (default) keeps the series for the ISO 2631-1
-        comfort. ``None``: the model's own delayed dampers.
+        comfort. ``None``: the model's own delayed dampers. A ride above the
+        byte budget is refused before it allocates (:meth:`ride_size`).
         """
         dde, force_laws = vehicle_closed_loop(self.model, law)
         if dt is None:
             dt = self.step(law, delays, road, duration)
+        self.ride_size(duration, dt, output_series=output_series).check()
         kwargs = {"force_laws": force_laws} if force_laws else {}
         return simulate_system(
             dde,
@@ -163,6 +225,42 @@ class VehiclePlant:
             input_y=[float(v) for v in self.model.contact_y] if road.multi_track else None,
             output_series=output_series,
             **kwargs,
+        )
+
+    def ride_size(self, duration: float, dt: float, *, output_series: bool = True) -> RideSize:
+        """The memory of a ride of ``duration`` [s] at step ``dt`` [s], before allocating it.
+
+        Per node [8-byte floats], with ``n`` states, ``p`` outputs and ``m``
+        road inputs of the model:
+
+        * the integrator's arrays, as :func:`~delaysusp.simulation.integrate.integrate_dde`
+          counts them: ``X``, ``Fs``, ``Fe`` (``3 n``), ``Y`` (``p``, when the series are
+          kept), the input samples (``3 m``) and the grid (4);
+        * the series a ride keeps (:func:`~delaysusp.simulation.system.simulate_system`):
+          the uniform samples of ``t, x, y, w`` (``1 + n + p + m``), their copies by name
+          (``n + p + 1``) and the comfort filter's output and its square (2).
+
+        Semi-active laws add no state (a force law reads the delayed state), so
+        the same count holds for every law. Checked against the measured peak
+        (``tracemalloc``) in ``tests/test_vehicle_control_cli.py``.
+        """
+        if not (math.isfinite(duration) and duration > 0):
+            raise ValueError(f"duration must be finite and > 0 [s], got {duration!r}")
+        if not (math.isfinite(dt) and dt > 0):
+            raise ValueError(f"dt must be finite and > 0 [s], got {dt!r}")
+        dde = self.model.dde
+        n, p, m = dde.order, dde.C.shape[0], dde.E.shape[1]
+        floats = 3 * n + 3 * m + 4
+        if output_series:
+            floats += p + (1 + n + p + m) + (n + p + 1) + 2
+        ratio = min(float(duration) / float(dt), 1e30)  # far past any budget; inf if dt underflows
+        steps = max(1, math.ceil(ratio - 1e-9))
+        return RideSize(
+            steps=steps,
+            dt=float(dt),
+            bytes_per_node=8 * floats,
+            bytes=(steps + 1) * 8 * floats,
+            limit=MAX_RUN_BYTES,
         )
 
     def stability(
