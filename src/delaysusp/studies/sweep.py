@@ -12,12 +12,9 @@ The CSV rows, the sidecar and resume are :mod:`delaysusp.studies.sweep_io`.
 Vehicle models
 --------------
 With a :class:`~delaysusp.studies.vehicle_control.VehiclePlant` in place of
-the car, the law acts on every delayed damper
-(:mod:`delaysusp.model.vehicle.control`), an axis may also be one of the
-model's named delays (``tau_front``; ``tau`` sets them all) or a preset
-parameter (``front_distance``), and each point's indices are the vehicle's,
-named by output (:func:`~delaysusp.studies.vehicle_control.ride_indices`:
-``rms_front_suspension_travel``, ``aw_pitch_acceleration``, ``point_vtv``, ...).
+the car, a point is a ride of the vehicle (:mod:`delaysusp.studies.vehicle_sweep`:
+its axes, its law on every delayed damper, its indices named by output, and
+the byte budget of its rides, checked at the grid's corners before the sweep starts).
 
 Executors
 ---------
@@ -59,8 +56,9 @@ from ..model.quarter_car import QuarterCar
 from ..model.roads import Road
 from ..simulation.integrate import DEFAULT_STATE_BOUND, MAX_STATE_BOUND
 from ..simulation.simulate import INDEX_COLUMNS, INDEX_UNITS, simulate
+from . import vehicle_sweep
 from .sweep_io import format_row, open_rows, read_rows
-from .vehicle_control import VehiclePlant, ride_index_columns, ride_index_units, ride_indices
+from .vehicle_control import VehiclePlant
 
 __all__ = [
     "INDEX_COLUMNS",
@@ -128,8 +126,9 @@ def evaluate_case(
     """
     if isinstance(car, VehiclePlant):
         delays = tau if isinstance(tau, dict) else car.delays(float(tau))
-        ride = car.ride(law, delays, road, duration, dt, state_bound=state_bound)
-        return ride_indices(ride)
+        return vehicle_sweep.evaluate_vehicle_case(
+            car, law, delays, road, duration, dt, state_bound=state_bound
+        )
     result = simulate(
         car, float(tau), road, duration, dt, law=law, state_bound=state_bound, cache=cache
     )
@@ -138,47 +137,6 @@ def evaluate_case(
 
 # ---------------------------------------------------------------------------
 # the spec
-
-
-def _law_with(law, parameter: str, value: float):
-    """``law`` (one, or one per damper) with a law parameter set on every damper."""
-    if isinstance(law, ControlLaw):
-        return law.with_parameter(parameter, value)
-    if law is None and parameter == "gain":  # the model's own dampers: one c_r on every damper
-        return ConstantDamping(cr=float(value))
-    if law is None or not isinstance(law, dict):
-        raise ValueError(f"axis {parameter} needs a control law (--law, --gain)")
-    return {k: lw.with_parameter(parameter, value) for k, lw in law.items()}
-
-
-def _apply_vehicle(axis: Axis, value: float, plant: VehiclePlant, law, delays: dict):
-    """Put one axis value into (plant, law, delays) of a vehicle."""
-    if axis.parameter == "tau":
-        if axis.name in delays:
-            return plant, law, {**delays, axis.name: float(value)}
-        return plant, law, dict.fromkeys(delays, float(value))
-    if axis.definition is not None or axis.parameter in plant.parameter_names:
-        if axis.parameter.endswith("adjustable_damping") and law is not None:
-            raise ValueError(
-                f"axis {axis.name} sets the model's own delayed damping, which the control law "
-                "replaces; sweep the law's gain instead"
-            )
-        return plant.with_parameter(axis.parameter, value), law, delays
-    if axis.parameter == "adjustable_damping":
-        law = ConstantDamping(cr=float(value)) if law is None else law
-        if not all(isinstance(lw, ConstantDamping) for lw in _each(law)):
-            raise ValueError("axis cr applies to the constant law only")
-        return plant, _law_with(law, "gain", value), delays
-    if axis.parameter in CONTROL_PARAMETER_UNITS:
-        return plant, _law_with(law, axis.parameter, value), delays
-    raise ValueError(
-        f"axis {axis.name}: the model has no parameter {axis.parameter!r}; allowed: tau, "
-        + ", ".join([*plant.delay_names, *plant.parameter_names])
-    )
-
-
-def _each(law) -> list:
-    return [law] if isinstance(law, ControlLaw) else list(law.values())
 
 
 def _apply(parameter: str, value: float, car: QuarterCar, law: ControlLaw, tau: float):
@@ -258,9 +216,13 @@ class SweepSpec:
                 f"state_bound must be in (0, {MAX_STATE_BOUND:g}], got {self.state_bound!r}"
             )
         # every corner must build (bad parameter for the law, alpha > 1, c_max < c_min, ...)
-        for xv in (self.x.start, self.x.stop):
-            for yv in (self.y.start, self.y.stop):
-                self._case(xv, yv)
+        corners = [
+            self._case(xv, yv)
+            for xv in (self.x.start, self.x.stop)
+            for yv in (self.y.start, self.y.stop)
+        ]
+        if self.is_vehicle:  # and its rides fit the byte budget
+            vehicle_sweep.check_ride_sizes(corners, self.road, self.duration, self.dt)
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -281,14 +243,14 @@ class SweepSpec:
     def index_columns(self) -> tuple[str, ...]:
         """The indices of each point: :data:`INDEX_COLUMNS`, or the vehicle's by output."""
         if self.is_vehicle:
-            return ride_index_columns(self.car.output_names)
+            return vehicle_sweep.vehicle_index_columns(self.car)
         return tuple(INDEX_COLUMNS)
 
     @property
     def index_units(self) -> dict[str, str]:
         """Unit of each index column."""
         if self.is_vehicle:
-            return ride_index_units(self.car.model.output_units)
+            return vehicle_sweep.vehicle_index_units(self.car)
         return dict(INDEX_UNITS)
 
     @property
@@ -304,8 +266,8 @@ class SweepSpec:
     def _case(self, xv: float, yv: float):
         if self.is_vehicle:
             delays = self.car.delays(self.tau, self.delays)
-            case = _apply_vehicle(self.x, xv, self.car, self.law, delays)
-            return _apply_vehicle(self.y, yv, *case)
+            case = vehicle_sweep.apply_vehicle_axis(self.x, xv, self.car, self.law, delays)
+            return vehicle_sweep.apply_vehicle_axis(self.y, yv, *case)
         car, law, tau = _apply(self.x.parameter, xv, self.car, self.law, self.tau)
         return _apply(self.y.parameter, yv, car, law, tau)
 
@@ -316,7 +278,7 @@ class SweepSpec:
     def to_dict(self) -> dict:
         """JSON-ready description (also the resume check)."""
         if self.is_vehicle:
-            law = None if self.law is None else _law_dict(self.law)
+            law = vehicle_sweep.vehicle_law_dict(self.law)
         else:
             law = self.law.to_dict()
         out = {
@@ -335,12 +297,6 @@ class SweepSpec:
         if self.is_vehicle:
             out["delays_s"] = self.car.delays(self.tau, self.delays)
         return out
-
-
-def _law_dict(law) -> dict:
-    if isinstance(law, ControlLaw):
-        return law.to_dict()
-    return {name: lw.to_dict() for name, lw in law.items()}
 
 
 def run_chunk(spec: SweepSpec, ks: Sequence[int]) -> list[tuple[int, dict[str, float]]]:
