@@ -33,6 +33,7 @@ import numpy as np
 from numpy.polynomial import polynomial as npoly
 
 from ._extras import require
+from ._results import Kind, convert
 
 if TYPE_CHECKING:
     import control
@@ -103,19 +104,11 @@ def to_control(
     ValueError
         A simulation without series, or a frequency response with repeated frequencies.
     """
-    from ..analysis.response import FrequencyResponse
-
-    if isinstance(result, FrequencyResponse):
-        return _frd_of(result, input_name, name)
-    from ..simulation.simulate import SimulationResult
-    from ..simulation.system import SystemResult
-
-    if isinstance(result, SimulationResult | SystemResult):
-        return _time_response(result, input_name, name)
-    raise TypeError(
-        "to_control takes a SimulationResult, SystemResult or FrequencyResponse, "
-        f"got {type(result).__name__}"
-    )
+    converters: dict[Kind, Any] = {
+        "simulation": lambda r: _time_response(r, input_name, name),
+        "frequency": lambda r: _frd_of(r, input_name, name),
+    }
+    return convert(result, converters, "to_control")
 
 
 def _time_response(

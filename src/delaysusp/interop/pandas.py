@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING, Any, Literal
 import numpy as np
 
 from ._extras import require
+from ._results import Kind, convert
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -63,7 +64,8 @@ def to_dataframe(
         * a chart or delay map: MultiIndex of its two axes (x outer, y inner,
           the rows of its CSV), column ``unstable_roots``;
         * a sweep: MultiIndex of its two axes, the columns of
-          :data:`~delaysusp.simulation.simulate.INDEX_COLUMNS` (NaN where not computed);
+          :data:`~delaysusp.simulation.simulate.INDEX_COLUMNS` (a vehicle's: its
+          :attr:`~delaysusp.studies.sweep.SweepSpec.index_columns`; NaN where not computed);
         * a delay stability analysis: its stability switches (``tau`` [s],
           ``omega`` [rad/s], ``direction``, ``unstable_roots_after``) or, with
           ``table="crossings"``, its crossings (``omega``, ``theta``, ``direction``,
@@ -81,35 +83,17 @@ def to_dataframe(
     ImportError
         pandas is not installed (the message names the extra).
     TypeError
-        Another kind of object.
+        Another kind of object (the types of :data:`~delaysusp.interop._results.RESULT_TYPES`).
     """
-    from ..analysis.chart import StabilityChart
-    from ..analysis.delay_map import DelayMap
-    from ..analysis.model_chart import ModelChart
-    from ..analysis.response import FrequencyResponse
-    from ..analysis.stability import StabilityAnalysis
-
-    if isinstance(result, FrequencyResponse):
-        return _frequency(result)
-    if isinstance(result, StabilityChart | ModelChart):
-        return _chart(result)
-    if isinstance(result, DelayMap):
-        return _delay_map(result)
-    if isinstance(result, StabilityAnalysis):
-        return _analysis(result, table)
-    from ..simulation.simulate import SimulationResult
-    from ..simulation.system import SystemResult
-
-    if isinstance(result, SimulationResult | SystemResult):
-        return _simulation(result)
-    from ..studies.sweep import SweepResult
-
-    if isinstance(result, SweepResult):
-        return _sweep(result)
-    raise TypeError(
-        "to_dataframe takes a simulation, FrequencyResponse, StabilityChart, ModelChart, "
-        f"DelayMap, SweepResult or StabilityAnalysis, got {type(result).__name__}"
-    )
+    converters: dict[Kind, Any] = {
+        "simulation": _simulation,
+        "frequency": _frequency,
+        "chart": _chart,
+        "delay_map": _delay_map,
+        "sweep": _sweep,
+        "analysis": lambda analysis: _analysis(analysis, table),
+    }
+    return convert(result, converters, "to_dataframe")
 
 
 def _frame(pd: Any, columns: dict[str, Any], index: Any, units: dict[str, str]) -> Any:
@@ -165,13 +149,14 @@ def _delay_map(m: DelayMap) -> Any:
 
 
 def _sweep(result: SweepResult) -> Any:
-    from ..simulation.simulate import INDEX_COLUMNS, INDEX_UNITS
-
     pd = _pd()
-    x, y = result.spec.x, result.spec.y
+    spec = result.spec
+    x, y = spec.x, spec.y
     index = _grid_index(pd, x.name, x.values, y.name, y.values)
-    columns = {c: np.asarray(result.values[c], dtype=float).reshape(-1) for c in INDEX_COLUMNS}
-    units = {x.name: x.unit, y.name: y.unit, **INDEX_UNITS}
+    columns = {
+        c: np.asarray(result.values[c], dtype=float).reshape(-1) for c in spec.index_columns
+    }  # the quarter car's INDEX_COLUMNS, or a vehicle's indices by output
+    units = {x.name: x.unit, y.name: y.unit, **spec.index_units}
     return _frame(pd, columns, index, units)
 
 

@@ -30,6 +30,7 @@ import numpy as np
 
 from .._util.jsonclean import clean_json
 from ._extras import require
+from ._results import Kind, convert
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -134,33 +135,16 @@ def to_xarray(
     TypeError
         Another kind of object.
     """
-    from ..analysis.chart import StabilityChart
-    from ..analysis.delay_map import DelayMap
-    from ..analysis.model_chart import ModelChart
-
     if isinstance(result, str | Path):
         return read_sweep_dataset(result)
-    if isinstance(result, StabilityChart | ModelChart):
-        return _chart(result)
-    if isinstance(result, DelayMap):
-        return _delay_map(result)
-    from ..studies.sweep import SweepResult
-
-    if isinstance(result, SweepResult):
-        return _sweep(result)
-    from ..simulation.simulate import SimulationResult
-    from ..simulation.system import SystemResult
-
-    if isinstance(result, SimulationResult | SystemResult):
-        return _simulation(result)
-    from ..analysis.response import FrequencyResponse
-
-    if isinstance(result, FrequencyResponse):
-        return _frequency(result)
-    raise TypeError(
-        "to_xarray takes a StabilityChart, ModelChart, DelayMap, SweepResult, sweep CSV path, "
-        f"SimulationResult, SystemResult or FrequencyResponse, got {type(result).__name__}"
-    )
+    converters: dict[Kind, Any] = {
+        "chart": _chart,
+        "delay_map": _delay_map,
+        "sweep": _sweep,
+        "simulation": _simulation,
+        "frequency": _frequency,
+    }
+    return convert(result, converters, "to_xarray", also="sweep CSV path")
 
 
 def _chart(chart: StabilityChart | ModelChart) -> xr.Dataset:
@@ -253,13 +237,13 @@ def _delay_map(m: DelayMap) -> xr.Dataset:
 
 
 def _index_variables(
-    dims: tuple[str, str], values: Mapping[str, np.ndarray]
+    dims: tuple[str, str], values: Mapping[str, np.ndarray], units: Mapping[str, str]
 ) -> dict[str, tuple[tuple[str, str], np.ndarray, dict[str, str]]]:
-    from ..simulation.simulate import INDEX_COLUMNS, INDEX_UNITS
-
+    """One variable per index column (the keys of ``units``: the quarter car's
+    INDEX_COLUMNS or a vehicle's indices by output), with its unit."""
     return {
-        c: (dims, np.asarray(values[c], dtype=float), _split_unit(INDEX_UNITS[c]))
-        for c in INDEX_COLUMNS
+        c: (dims, np.asarray(values[c], dtype=float), _split_unit(unit))
+        for c, unit in units.items()
     }
 
 
@@ -276,7 +260,7 @@ def _sweep(result: SweepResult) -> xr.Dataset:
     spec = result.spec
     xname, xvals, xattrs = _axis_coord(spec.x)
     yname, yvals, yattrs = _axis_coord(spec.y)
-    data = _index_variables((xname, yname), result.values)
+    data = _index_variables((xname, yname), result.values, spec.index_units)
     attrs = _spec_attrs(spec.to_dict())
     attrs.update(
         computed=result.computed,
@@ -314,7 +298,7 @@ def read_sweep_dataset(path: str | Path) -> xr.Dataset:
     ValueError
         A header or a row that is not this sweep's.
     """
-    from ..simulation.simulate import INDEX_COLUMNS
+    from ..simulation.simulate import INDEX_COLUMNS, INDEX_UNITS
     from ..studies.sweep_io import meta_path, parse_row
 
     xr = _xr()
@@ -325,14 +309,17 @@ def read_sweep_dataset(path: str | Path) -> xr.Dataset:
     meta = json.loads(mp.read_text(encoding="utf-8"))
     xname, xvals, xattrs = _meta_axis(meta, "x")
     yname, yvals, yattrs = _meta_axis(meta, "y")
-    header = [xname, yname, *INDEX_COLUMNS]
+    # the sidecar's columns and units (a vehicle's indices by output), else the quarter car's
+    header = [str(c) for c in meta.get("columns") or [xname, yname, *INDEX_COLUMNS]]
+    units = {c: str(u) for c, u in (meta.get("units") or INDEX_UNITS).items()}
+    columns = header[2:]
     data = path.read_bytes()
     lines = data[: data.rfind(b"\n") + 1].decode("utf-8").splitlines()  # drop a torn last line
     if lines and lines[0].split(",") != header:
         raise ValueError(f"{path}: header {lines[0]!r} is not this sweep's ({','.join(header)})")
     xi = {float(v): i for i, v in enumerate(xvals)}
     yi = {float(v): j for j, v in enumerate(yvals)}
-    values = {c: np.full((xvals.size, yvals.size), math.nan) for c in INDEX_COLUMNS}
+    values = {c: np.full((xvals.size, yvals.size), math.nan) for c in columns}
     seen = np.zeros((xvals.size, yvals.size), dtype=bool)
     for n, line in enumerate(lines[1:], start=2):
         parts = line.split(",")
@@ -344,9 +331,9 @@ def read_sweep_dataset(path: str | Path) -> xr.Dataset:
         if seen[i, j]:
             continue
         seen[i, j] = True
-        for c, v in parse_row(parts[2:]).items():
+        for c, v in parse_row(parts[2:], columns).items():
             values[c][i, j] = math.nan if v is None else float(v)
-    ds_vars = _index_variables((xname, yname), values)
+    ds_vars = _index_variables((xname, yname), values, {c: units.get(c, "") for c in columns})
     attrs = _spec_attrs(meta)
     attrs.update(path=str(path), reused=int(seen.sum()), complete=bool(seen.all()))
     coords = {xname: (xname, xvals, xattrs), yname: (yname, yvals, yattrs)}
