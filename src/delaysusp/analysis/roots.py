@@ -56,10 +56,10 @@ import numpy as np
 from ..model.dde import LinearDDE
 from .collocation import (
     backward_error,
-    collocation_matrix,
     newton_refine,
 )
 from .quasipoly import QuasiPolynomial
+from .reduced_collocation import reduced_collocation_matrix
 from .root_scale import (
     MAX_NODES,
     dde_from_quasi_polynomial,
@@ -278,8 +278,10 @@ def _matched(wanted: np.ndarray, other: np.ndarray, scale: float) -> bool:
 
 def _eigvals(dde: LinearDDE, tau, nodes: int) -> np.ndarray:
     # numpy's eigvals is LAPACK's balanced dgeev, as scipy.linalg.eigvals; scipy.linalg
-    # only added 0.3 s of imports to every `roots` run.
-    return np.linalg.eigvals(collocation_matrix(dde, tau, nodes))
+    # only added 0.3 s of imports to every `roots` run. The matrix is reduced to the
+    # delayed matrices' row space (reduced_collocation.py): the same eigenvalues less
+    # spurious copies, n + r N instead of n (N + 1) (the full car: 25 times less work).
+    return np.linalg.eigvals(reduced_collocation_matrix(dde, tau, nodes))
 
 
 def characteristic_roots(
