@@ -2,7 +2,7 @@
 
 Run from the repository root::
 
-    PYTHONPATH=src python benchmarks/bench_explore.py [--moves 40] [--models quarter-car,half-car]
+    PYTHONPATH=src python benchmarks/bench_explore.py [--moves 40] [--models quarter-car,full-car]
 
 For each model the point walks like a dragged slider: ``--moves`` steps of the
 delay ``tau`` (1 ms each, across the critical delay), then of the adjustable
@@ -119,8 +119,8 @@ def main() -> None:
     p.add_argument("--moves", type=int, default=40, help="steps of each kind (default 40)")
     p.add_argument(
         "--models",
-        default="quarter-car,half-car",
-        help="comma-separated presets (default quarter-car,half-car)",
+        default="quarter-car,half-car,full-car",
+        help="comma-separated presets (default quarter-car,half-car,full-car)",
     )
     p.add_argument("--no-view", action="store_true", help="skip the Bokeh part")
     args = p.parse_args()

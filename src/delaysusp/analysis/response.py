@@ -110,7 +110,13 @@ class FrequencyResponse:
 
 
 def frequency_response(
-    dde: LinearDDE, tau, frequencies_hz, *, input_index: int = 0, input_delays=None
+    dde: LinearDDE,
+    tau,
+    frequencies_hz,
+    *,
+    input_index: int = 0,
+    input_delays=None,
+    stable: bool | None = None,
 ) -> FrequencyResponse:
     """Exact ``H(i w)`` of ``dde`` at delay ``tau`` [s] for ``frequencies_hz`` [Hz].
 
@@ -129,6 +135,9 @@ def frequency_response(
         Instead: every input driven by the one road, column ``j`` lagging by
         ``input_delays[j]`` [s] (a rear wheel on the front wheel's road):
         ``w_j = e^{-i w lag_j} q``, exact.
+    stable : bool, optional
+        Whether ``dde`` is stable at ``tau``, when the caller knows it already
+        (an exact analysis it made); default: :func:`is_stable` decides.
 
     Raises
     ------
@@ -154,7 +163,7 @@ def frequency_response(
     named = (
         {} if dde.is_single_delay else dict(zip(dde.delay_names, map(float, delays), strict=True))
     )
-    stable = is_stable(dde, delays)
+    stable = is_stable(dde, delays) if stable is None else bool(stable)
     return FrequencyResponse(
         f, float(delays.max()), {k: y[:, i] for i, k in enumerate(names)}, stable, named
     )

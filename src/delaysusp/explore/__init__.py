@@ -1,8 +1,9 @@
 """``delaysusp explore``: an interactive explorer of one case in the browser (Bokeh server).
 
 The state and its computation (:mod:`.state`: pure Python, the library's
-functions only) are apart from the page (:mod:`.app`: Bokeh widgets and
-figures) and the server (:mod:`.server`). Bokeh is an optional dependency
+functions only; its fields :mod:`.fields`, its results :mod:`.point`, its
+chart and the chart's cache :mod:`.chart`) are apart from the page
+(:mod:`.app`: Bokeh widgets and figures) and the server (:mod:`.server`). Bokeh is an optional dependency
 (the ``explore`` extra), imported only by the page and the server; the names
 below are imported on first use, so the CLI's option list loads no analysis.
 """
@@ -11,9 +12,9 @@ import importlib
 
 _EXPORTS = {
     "ExploreState": "state",
-    "ExploreInputError": "state",
-    "PointResult": "state",
-    "Field": "state",
+    "ExploreInputError": "fields",
+    "PointResult": "point",
+    "Field": "fields",
     "PAPER_CASES": "cases",
     "ROADS": "cases",
     "serve": "server",

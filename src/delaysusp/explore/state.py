@@ -24,24 +24,33 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from collections.abc import Callable
 from types import SimpleNamespace
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 
 from ..analysis.batched import one_blas_thread
 from ..analysis.dde_stability import analyze_dde_stability
-from ..analysis.response import FrequencyResponse, frequency_response
+from ..analysis.response import frequency_response
 from ..analysis.roots import CharacteristicRoots, characteristic_roots, continued_roots
 from ..analysis.stability import StabilityAnalysis, quarter_car_stability
 from ..model.axes import Axis
 from ..model.dde import LinearDDE
-from ..model.parameters import DELAY, Parameter
+from ..model.parameters import DELAY
 from ..model.quarter_car import QuarterCar, quarter_car_dde
 from ..model.roads import KMH, ISO8608Road, Road, SineRoad, SpeedBump, StepRoad
 from ..model.vehicle import PRESETS, get_preset, preset
 from .cases import DEFAULT_SPEED_KMH, PAPER_CASES, PAPER_CR, ROADS
+from .chart import (
+    MODEL_CHART_BUDGET_S,
+    MODEL_CHART_POINTS,
+    QUARTER_CHART_POINTS,
+    ChartCache,
+    chart_axes,
+)
+from .fields import ExploreInputError, Field, field_for, format_value, nice_step
+from .point import PointResult
 
 __all__ = [
     "ExploreState",
@@ -51,7 +60,13 @@ __all__ = [
     "PAPER_CASES",
     "ROADS",
     "QUARTER_CAR",
+    "format_value",
+    "QUARTER_CHART_POINTS",
+    "MODEL_CHART_BUDGET_S",
+    "MODEL_CHART_POINTS",
 ]
+
+_T = TypeVar("_T")
 
 #: The paper's quarter car: its chart is the closed form of eq. (16)-(30) on the whole grid.
 QUARTER_CAR = "quarter-car"
@@ -59,142 +74,9 @@ QUARTER_CAR = "quarter-car"
 ROOT_COUNT = 4
 #: Frequencies of the response [Hz]: 0.1 to 50 Hz, log spaced.
 RESPONSE_HZ = np.logspace(-1, math.log10(50.0), 240)
-#: Cells of the quarter car's chart per axis (closed form: milliseconds for the whole grid).
-QUARTER_CHART_POINTS = 161
-#: A preset's chart: one exact analysis per parameter value (or per cell); it may take
-#: about this long [s], then the grid is coarser.
-MODEL_CHART_BUDGET_S = 2.0
-#: A preset's chart points per parameter axis when none was drawn yet (the TOML file's).
-MODEL_CHART_POINTS = 21
 #: Longest simulated time [s] and largest delay range [s] the page accepts (bounded work).
 MAX_DURATION_S = 60.0
 MAX_TAU_MAX_S = 2.0
-
-
-class ExploreInputError(ValueError):
-    """A value the page cannot take: the message names it and what is allowed."""
-
-
-@dataclass(frozen=True)
-class Field:
-    """One number on the page: a model parameter or the delay.
-
-    Attributes
-    ----------
-    parameter : Parameter
-        Name, symbol, unit, meaning and allowed range.
-    start, end : float
-        The slider's range [unit] (inside the allowed range).
-    step : float
-        The slider's step [unit]; values set by a click on the chart are rounded to it.
-    """
-
-    parameter: Parameter
-    start: float
-    end: float
-    step: float
-
-    @property
-    def name(self) -> str:
-        return self.parameter.name
-
-    @property
-    def label(self) -> str:
-        p = self.parameter
-        return f"{p.symbol}, {p.description} [{p.unit}]"
-
-
-def _nice_step(span: float) -> float:
-    """A power of ten near ``span / 1000``: the slider resolution."""
-    return 10.0 ** math.floor(math.log10(span / 1000.0)) if span > 0 else 1.0
-
-
-def _field_for(p: Parameter, default: float) -> Field:
-    """Slider range around a default: dampings from 0, the rest from a quarter to 3 times."""
-    if p.unit == "N*s/m":
-        lo, hi = 0.0, max(3.0 * default, 3000.0)
-    else:
-        lo, hi = default / 4.0, default * 3.0
-    lo, hi = max(lo, p.minimum), min(hi, p.maximum)
-    step = _nice_step(hi - lo)
-    return Field(p, lo, hi, step)
-
-
-def format_value(value: float) -> str:
-    """A value as the page and the TOML file write it (10 significant digits)."""
-    return f"{value:.10g}"
-
-
-@dataclass
-class PointResult:
-    """Everything computed at the current point.
-
-    Attributes
-    ----------
-    stability : StabilityAnalysis or None
-        The exact delay analysis of the model up to ``tau_max``.
-    stable : bool or None
-        Whether the model is stable at ``tau`` (no root with ``Re s > 0``).
-    unstable_roots : int or None
-        Roots with ``Re s > 0`` at ``tau`` (with conjugates), from the exact analysis.
-    roots : CharacteristicRoots or None
-    simulation : SimulationResult or SystemResult or None
-    comfort : dict of str -> float
-        ISO 2631-1 weighted RMS ``a_w`` of each acceleration output [m/s^2 or rad/s^2]
-        (empty when the run diverged).
-    comfort_weighting : dict of str -> str
-    point_vtv : float or None
-        Point vibration total value [m/s^2] (vehicle presets).
-    response : FrequencyResponse or None
-    errors : dict of str -> str
-        Part -> the message of a computation that failed (the rest is still shown).
-    seconds : dict of str -> float
-        Wall time of each part [s].
-    """
-
-    stability: StabilityAnalysis | None = None
-    stable: bool | None = None
-    unstable_roots: int | None = None
-    roots: CharacteristicRoots | None = None
-    simulation: Any = None
-    comfort: dict[str, float] = field(default_factory=dict)
-    comfort_weighting: dict[str, str] = field(default_factory=dict)
-    point_vtv: float | None = None
-    response: FrequencyResponse | None = None
-    errors: dict[str, str] = field(default_factory=dict)
-    seconds: dict[str, float] = field(default_factory=dict)
-
-    @property
-    def critical_delay(self) -> float | None:
-        """Smallest delay [s] at which the model becomes unstable (None: none up to tau_max)."""
-        return None if self.stability is None else self.stability.critical_delay
-
-    @property
-    def verdict(self) -> str:
-        """``stable``, ``unstable`` or ``unknown`` (the analysis failed)."""
-        if self.stable is None:
-            return "unknown"
-        return "stable" if self.stable else "unstable"
-
-    def to_dict(self) -> dict:
-        """JSON-ready summary (what the page writes as text)."""
-        sim = self.simulation
-        return {
-            "verdict": self.verdict,
-            "unstable_roots": self.unstable_roots,
-            "critical_delay": self.critical_delay,
-            "stable_delay_intervals": (
-                None
-                if self.stability is None
-                else [list(iv) for iv in self.stability.stable_delay_intervals]
-            ),
-            "roots": None if self.roots is None else self.roots.to_dict(),
-            "diverged": None if sim is None else bool(sim.diverged),
-            "weighted_rms": dict(self.comfort),
-            "point_vtv": self.point_vtv,
-            "errors": dict(self.errors),
-            "seconds": dict(self.seconds),
-        }
 
 
 class ExploreState:
@@ -249,11 +131,11 @@ class ExploreState:
         if "adjustable_damping" in defaults:  # the paper's case: c_r = 1300 N*s/m
             defaults["adjustable_damping"] = PAPER_CR
         self.fields: dict[str, Field] = {
-            p.name: _field_for(p, defaults[p.name]) for p in self.preset.parameters
+            p.name: field_for(p, defaults[p.name]) for p in self.preset.parameters
         }
         self.values: dict[str, float] = defaults
         self.tau_max = self._checked_tau_max(tau_max)
-        self.fields["tau"] = Field(DELAY, 0.0, self.tau_max, _nice_step(self.tau_max))
+        self.fields["tau"] = Field(DELAY, 0.0, self.tau_max, nice_step(self.tau_max))
         self.tau = 0.024
         self.road = "bump"
         self.speed_kmh = DEFAULT_SPEED_KMH["bump"]
@@ -262,8 +144,8 @@ class ExploreState:
         self.x = damping or next(iter(self.parameters))
         self.y = "tau"
         self._previous_roots: np.ndarray | None = None
-        self._chart_key: tuple | None = None
-        self._chart = None
+        self._charts = ChartCache()
+        self._memos: dict[str, tuple[tuple, Any]] = {}
         for name, value in (values or {}).items():
             self.set_value(name, value)
         if tau is not None:
@@ -335,7 +217,7 @@ class ExploreState:
                     f"tau_max must be >= tau = {format_value(self.tau)} s, got {format_value(v)}"
                 )
             self.tau_max = v
-            self.fields["tau"] = Field(DELAY, 0.0, v, _nice_step(v))
+            self.fields["tau"] = Field(DELAY, 0.0, v, nice_step(v))
         elif name == "speed":
             if not 0 < v <= 500:
                 raise ExploreInputError(f"speed must be in (0, 500] km/h, got {format_value(v)}")
@@ -407,19 +289,38 @@ class ExploreState:
     def is_quarter_car(self) -> bool:
         return self.model == QUARTER_CAR
 
+    def _memo(self, what: str, key: tuple, compute: Callable[[], _T]) -> _T:
+        """``compute()``, kept while ``key`` is unchanged: one entry per ``what``.
+
+        A move changes one number; what does not depend on it is kept (the
+        model and its exact analysis while the delay moves, the roots while the
+        road changes). A failed ``compute`` keeps nothing.
+        """
+        entry = self._memos.get(what)
+        if entry is not None and entry[0] == key:
+            return entry[1]
+        value = compute()
+        self._memos[what] = (key, value)
+        return value
+
+    def _model_key(self) -> tuple:
+        return (self.model, tuple(self.values.items()))
+
     def car(self) -> QuarterCar:
         """The quarter car of the current values (the paper's model)."""
         return QuarterCar(**self.values)
 
     def vehicle(self, **changed: float):
         """The preset's assembled :class:`~delaysusp.model.vehicle.VehicleModel`."""
-        return preset(self.model, **{**self.values, **changed})
+        if changed:
+            return preset(self.model, **{**self.values, **changed})
+        return self._memo("vehicle", self._model_key(), lambda: preset(self.model, **self.values))
 
     def dde(self) -> LinearDDE:
         """The current model's delay equations (one shared delay)."""
         if self.is_quarter_car:
-            return quarter_car_dde(self.car())
-        return self.vehicle().dde.with_shared_delay()
+            return self._memo("dde", self._model_key(), lambda: quarter_car_dde(self.car()))
+        return self._memo("dde", self._model_key(), lambda: self.vehicle().dde.with_shared_delay())
 
     def road_model(self) -> Road:
         """The road of the page with the CLI's defaults for the rest (``delaysusp simulate``)."""
@@ -432,26 +333,41 @@ class ExploreState:
             return SineRoad(amplitude=0.01, frequency=1.0, start=0.25)
         return StepRoad(height=0.01, start=0.25)
 
-    def _road_inputs(self, vehicle):
-        """The road under each contact, as ``delaysusp simulate --model`` drives it."""
+    def _road_inputs(self):
+        """The road under each contact of the vehicle, as ``delaysusp simulate --model`` drives it."""
         from ..cli.road_options import road_inputs
         from ..cli.system_options import SelectedSystem
 
-        system = SelectedSystem(vehicle.dde, self.model, vehicle)
-        args = SimpleNamespace(side="both", coherence=None)
-        return road_inputs(args, self.road_model(), system)
+        def compute():
+            vehicle = self.vehicle()
+            system = SelectedSystem(vehicle.dde, self.model, vehicle)
+            args = SimpleNamespace(side="both", coherence=None)
+            return road_inputs(args, self.road_model(), system)
+
+        return self._memo("road", (*self._model_key(), self.road, self.speed_kmh), compute)
 
     # ------------------------------------------------------------------ computing
 
     def stability(self) -> StabilityAnalysis:
-        """Exact delay stability up to ``tau_max``, as ``delaysusp stability`` computes it."""
-        if self.is_quarter_car:
-            return quarter_car_stability(self.car(), self.tau_max)
-        return analyze_dde_stability(self.dde(), self.tau_max)
+        """Exact delay stability up to ``tau_max``, as ``delaysusp stability`` computes it.
+
+        Independent of ``tau`` (read at it by the caller): kept while the delay moves.
+        """
+
+        def compute():
+            if self.is_quarter_car:
+                return quarter_car_stability(self.car(), self.tau_max)
+            return analyze_dde_stability(self.dde(), self.tau_max)
+
+        return self._memo("stability", (*self._model_key(), self.tau_max), compute)
 
     def roots(self, dde: LinearDDE | None = None) -> CharacteristicRoots:
         """The :data:`ROOT_COUNT` rightmost roots at ``tau``, continued from the last point."""
-        dde = self.dde() if dde is None else dde
+        if dde is not None and dde is not self.dde():
+            return self._roots(dde)
+        return self._memo("roots", (*self._model_key(), self.tau), lambda: self._roots(self.dde()))
+
+    def _roots(self, dde: LinearDDE) -> CharacteristicRoots:
         found = None
         if self._previous_roots is not None and self.tau > 0:
             found = continued_roots(dde, self.tau, self._previous_roots, ROOT_COUNT)
@@ -507,9 +423,16 @@ class ExploreState:
     def _eval_response(self, out: PointResult, dde: LinearDDE) -> None:
         lags = None
         if not self.is_quarter_car:
-            vehicle = self.vehicle()
-            lags = self._road_inputs(vehicle).lags or [0.0] * dde.E.shape[1]
-        out.response = frequency_response(dde, self.tau, RESPONSE_HZ, input_delays=lags)
+            lags = self._road_inputs().lags or [0.0] * dde.E.shape[1]
+        # the verdict of the exact analysis up to tau_max (kept, made by the stability part),
+        # read at tau: the crossing analysis frequency_response would otherwise run again
+        try:
+            stable: bool | None = bool(self.stability().is_stable_at(self.tau))
+        except (ValueError, RuntimeError, ArithmeticError, np.linalg.LinAlgError):
+            stable = None  # frequency_response tries its own
+        out.response = frequency_response(
+            dde, self.tau, RESPONSE_HZ, input_delays=lags, stable=stable
+        )
 
     def _eval_simulation(self, out: PointResult) -> None:
         from ..simulation.simulate import simulate
@@ -526,7 +449,7 @@ class ExploreState:
                 out.comfort_weighting = {"body_acceleration": "W_k"}
             return
         vehicle = self.vehicle()
-        inputs = self._road_inputs(vehicle)
+        inputs = self._road_inputs()
         run = simulate_system(
             vehicle.dde,
             self.tau,
@@ -547,78 +470,17 @@ class ExploreState:
 
     def chart_axes(self, points: int | None = None) -> tuple[Axis, Axis]:
         """The chart's axes over the fields' ranges (``points`` per parameter axis)."""
-        n = QUARTER_CHART_POINTS if points is None else points
-        axes = []
-        for name in (self.x, self.y):
-            f = self.fields[name]
-            if name == "tau":
-                count = QUARTER_CHART_POINTS if not self.is_quarter_car else n
-                axes.append(Axis("tau", "tau", 0.0, self.tau_max, count))
-            else:
-                definition = None if self.is_quarter_car else f.parameter
-                axes.append(Axis(name, name, f.start, f.end, n, definition=definition))
-        return axes[0], axes[1]
-
-    def _chart_cache_key(self) -> tuple:
-        fixed = tuple(sorted((k, v) for k, v in self.values.items() if k not in (self.x, self.y)))
-        tau = None if "tau" in (self.x, self.y) else self.tau
-        ranges = tuple((self.fields[n].start, self.fields[n].end) for n in (self.x, self.y))
-        return (self.model, fixed, self.x, self.y, self.tau_max, tau, ranges)
+        return chart_axes(self, points)
 
     def chart(self):
         """The stability chart over the two axes (cached while only the axis values change).
 
         Returns a :class:`~delaysusp.analysis.chart.StabilityChart` (quarter car) or
         :class:`~delaysusp.analysis.model_chart.ModelChart` (a preset's exact analyses,
-        on a grid sized to about :data:`MODEL_CHART_BUDGET_S`); no spectral spot checks
-        (``delaysusp chart`` makes them).
+        on a grid sized to about :data:`~.chart.MODEL_CHART_BUDGET_S`); no spectral spot
+        checks (``delaysusp chart`` makes them). See :class:`~.chart.ChartCache`.
         """
-        key = self._chart_cache_key()
-        if key == self._chart_key and self._chart is not None:
-            return self._chart
-        with one_blas_thread():
-            chart = self._compute_chart()
-        self._chart_key, self._chart = key, chart
-        return chart
-
-    def _compute_chart(self):
-        tau = None if "tau" in (self.x, self.y) else self.tau
-        if self.is_quarter_car:
-            from ..analysis.chart import stability_chart
-
-            base = {k: v for k, v in self.values.items()}
-            x, y = self.chart_axes()
-            chart = stability_chart(x, y, QuarterCar(**base), tau=tau, spot_checks=0)
-        else:
-            from ..analysis.model_chart import model_stability_chart
-
-            chart = model_stability_chart(
-                self._builder(),
-                *self.chart_axes(self._model_chart_points()),
-                tau=tau,
-                spot_checks=0,
-            )
-        return chart
-
-    def _written_chart_axes(self) -> tuple[Axis, Axis]:
-        """The axes of the chart on the page (a preset's grid depends on its analysis time)."""
-        if self._chart is not None and self._chart_key == self._chart_cache_key():
-            return self._chart.x, self._chart.y
-        return self.chart_axes(None if self.is_quarter_car else MODEL_CHART_POINTS)
-
-    def _builder(self):
-        values = dict(self.values)
-        return lambda changed: preset(self.model, **{**values, **changed}).dde
-
-    def _model_chart_points(self) -> int:
-        """Points per parameter axis so that the exact analyses take about the budget."""
-        start = time.perf_counter()
-        analyze_dde_stability(self.dde(), self.tau_max)
-        one = max(time.perf_counter() - start, 1e-4)
-        analyses = MODEL_CHART_BUDGET_S / one
-        if "tau" not in (self.x, self.y):
-            analyses = math.sqrt(analyses)
-        return int(min(max(analyses, 5), 41))
+        return self._charts.chart(self)
 
     # ------------------------------------------------------------------ the case as a file
 
@@ -647,7 +509,7 @@ class ExploreState:
         road = [f'road = "{self.road}"', f"duration = {self.duration!r}"]
         if self.road in ("bump", "iso8608"):
             road.append(f"speed = {self.speed_kmh!r}")
-        x, y = self._written_chart_axes()
+        x, y = self._charts.written_axes(self)
         chart = [f'x = "{x.name}:{x.start!r}:{x.stop!r}:{x.count}"']
         chart.append(f'y = "{y.name}:{y.start!r}:{y.stop!r}:{y.count}"')
         if "tau" not in (self.x, self.y):
