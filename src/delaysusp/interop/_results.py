@@ -11,7 +11,7 @@ so the dispatch imports nothing (``import delaysusp`` stays light).
 from __future__ import annotations
 
 import sys
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Collection, Mapping
 from typing import Any, Literal
 
 __all__ = ["RESULT_TYPES", "Kind", "result_kind", "convert", "type_names"]
@@ -42,7 +42,7 @@ def result_kind(result: object) -> Kind | None:
     return None
 
 
-def type_names(kinds) -> str:
+def type_names(kinds: Collection[str]) -> str:
     """The class names of ``kinds``, in table order: ``"A, B or C"``."""
     names = [name for _, name, kind in RESULT_TYPES if kind in kinds]
     return names[0] if len(names) == 1 else ", ".join(names[:-1]) + " or " + names[-1]
