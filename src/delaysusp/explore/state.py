@@ -11,10 +11,16 @@
 * the time response over the road (:func:`~delaysusp.simulation.simulate.simulate`,
   :func:`~delaysusp.simulation.system.simulate_system`) and its ISO 2631-1 comfort;
 * the exact frequency response (:func:`~delaysusp.analysis.response.frequency_response`);
-* the stability chart over two chosen parameters (:func:`~delaysusp.analysis.chart.stability_chart`,
-  :func:`~delaysusp.analysis.model_chart.model_stability_chart`), cached while
-  only the parameters on its axes change;
+* the stability chart over two chosen parameters (:mod:`.chart`: its axes, grid
+  and the cache that keeps it while only the parameters on its axes change);
 * the case as a ``--config`` TOML file (:mod:`delaysusp.cli.config`).
+
+A move changes one number, and what does not depend on it is kept (one entry
+each, :meth:`ExploreState._memo`): the assembled model and its exact analysis
+up to ``tau_max`` while the delay moves (the analysis is read at ``tau``, and
+the frequency response takes its verdict from it rather than analysing again),
+the road under each contact, the roots while only the road or the duration
+changes. The fields are :mod:`.fields`, the results :class:`~.point.PointResult`.
 
 The page (:mod:`.app`) only shows these results; bad input raises
 :class:`ExploreInputError` with one line for the page to show.
