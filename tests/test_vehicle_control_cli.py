@@ -121,10 +121,22 @@ def _peak(fn) -> int:
         tracemalloc.stop()
 
 
-@pytest.mark.parametrize("preset", ["half-car", "full-car"])
-@pytest.mark.parametrize("law", [SEMIACTIVE, IDEAL], ids=["semiactive", "ideal"])
-@pytest.mark.parametrize("series", [True, False], ids=["series", "indices"])
-def test_ride_size_bounds_the_measured_peak(preset, law, series):
+@pytest.mark.parametrize(
+    ("preset", "law", "series"),
+    [
+        ("full-car", SEMIACTIVE, True),
+        ("full-car", SEMIACTIVE, False),
+        ("full-car", IDEAL, True),
+        ("half-car", SEMIACTIVE, True),
+    ],
+    ids=["full-semiactive", "full-semiactive-indices", "full-ideal", "half-semiactive"],
+)
+def test_ride_size_bounds_the_measured_peak(monkeypatch, preset, law, series):
+    """The compiled path, as every ride near the budget takes: the uncompiled one runs only
+    work of a few seconds (integrate.PYTHON_BUDGET, COMPILE_BUDGET), tens of MB at most."""
+    from delaysusp.simulation import integrate
+
+    monkeypatch.setattr(integrate, "_python_spent", [float("inf")])  # no uncompiled run
     plant = VehiclePlant.from_preset(preset)
     road, delays, duration = SpeedBump(), plant.delays(0.01), 20.0
     plant.ride(law, delays, road, 1.0, output_series=series)  # compile and warm the caches

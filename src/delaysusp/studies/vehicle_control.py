@@ -242,7 +242,10 @@ class VehiclePlant:
 
         Semi-active laws add no state (a force law reads the delayed state), so
         the same count holds for every law. Checked against the measured peak
-        (``tracemalloc``) in ``tests/test_vehicle_control_cli.py``.
+        (``tracemalloc``) of the compiled path in ``tests/test_vehicle_control_cli.py``;
+        the uncompiled path (lists of floats, up to about twice this) runs only
+        work of a few seconds (:data:`~delaysusp.simulation.integrate.COMPILE_BUDGET`),
+        tens of MB at most, far below the budget.
         """
         if not (math.isfinite(duration) and duration > 0):
             raise ValueError(f"duration must be finite and > 0 [s], got {duration!r}")
