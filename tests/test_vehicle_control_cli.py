@@ -224,3 +224,10 @@ def test_sweep_spec_refuses_at_construction():
             parse_axis("tau:0:0.02:2", control=True),
             plant, SEMIACTIVE, SpeedBump(), 600.0,
         )  # fmt: skip
+
+
+def test_description_of_a_law_per_damper_names_every_damper(half_car_json):
+    """Not the first damper's text: each damper's own c_r appears in the description."""
+    text = half_car_json["laws"][0]["description"]
+    assert "front_adjustable_damper" in text and "rear_adjustable_damper" in text
+    assert f"{FRONT:g}" in text and f"{REAR:g}" in text

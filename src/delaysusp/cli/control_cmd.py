@@ -14,6 +14,7 @@ the delays, ``--side``/``--coherence`` the road under each side. Example::
 from __future__ import annotations
 
 import argparse
+from collections.abc import Mapping
 from dataclasses import replace
 
 from .._util.progress import track
@@ -299,7 +300,13 @@ def _run_vehicle(args, system, road, names: list[str]) -> int:
     """``control --model``: each law on every delayed damper, exact stability and the rides."""
     from ..model.vehicle.control import laws_per_damper
     from .system_options import delays_from_args
-    from .vehicle_laws import law_dict, plant_from_args, ride_dict, vehicle_law_from_args
+    from .vehicle_laws import (
+        describe_law,
+        law_dict,
+        plant_from_args,
+        ride_dict,
+        vehicle_law_from_args,
+    )
 
     plant = plant_from_args(args, system, "control")
     inputs = road_inputs(args, road, system)
@@ -316,7 +323,9 @@ def _run_vehicle(args, system, road, names: list[str]) -> int:
         for law in track(laws, bar):
             each = laws_per_damper(plant.model, law)
             first = each[0]
-            row: dict = {"law": law_dict(law), "description": first.describe()}
+            # a law per damper is described damper by damper, a shared law by itself
+            text = describe_law(law) if isinstance(law, Mapping) else first.describe()
+            row: dict = {"law": law_dict(law), "description": text}
             if first.linear_law:
                 try:
                     st = plant.stability(
