@@ -36,11 +36,13 @@ import numpy as np
 from ._operator import Operator
 from ._scheme import hermite_weights
 
-__all__ = ["integrate_blocks", "MAX_BLOCK"]
+__all__ = ["integrate_blocks", "applies", "cost", "MAX_BLOCK", "MIN_BLOCK"]
 
-#: Most steps per block: the block's Toeplitz product costs ``(MAX_BLOCK n)^2``
-#: multiply-adds per block, ``MAX_BLOCK n^2`` a step.
+#: Most steps per block: the block's Toeplitz product costs ``(m n)^2`` multiply-adds
+#: per block of ``m`` steps (``m n^2`` a step) and as many bytes times 8 to keep, so a
+#: block holds at most ``MAX_BLOCK_ROWS / n`` steps (48 for the quarter car, 18 for 14 states).
 MAX_BLOCK = 48
+MAX_BLOCK_ROWS = 256
 #: Steps whose lengths differ by less than this (relative) share one step map:
 #: the uniform steps ``t_{i+1} - t_i`` differ by rounding (~1e-12 of h at t = 5 s).
 _SAME_STEP = 1e-9
@@ -119,6 +121,26 @@ def _lookups(t, th, taus, lo, hi, rows):
     return index, weight, past
 
 
+#: Measured cost of this path per step and state [s] (about 8 us a step for the
+#: quarter car, 19 us for the 14-state full car; for the choice of path).
+COST_PER_STATE = 1.5e-6
+
+
+def applies(op: Operator, taus, longest_step: float) -> bool:
+    """Whether :func:`integrate_blocks` takes the run: no force law, every delay > 0 and
+    at least :data:`MIN_BLOCK` of the longest step ``longest_step`` [s]."""
+    taus = np.asarray(taus, dtype=float)
+    return bool(
+        op.J == 0 and op.K > 0 and np.all(taus > 0.0)
+        and float(np.min(taus)) >= MIN_BLOCK * longest_step
+    )  # fmt: skip
+
+
+def cost(op: Operator, steps: int) -> float:
+    """Estimated seconds this path takes for ``steps`` steps of ``op``."""
+    return steps * COST_PER_STATE * (op.n + 2)
+
+
 def integrate_blocks(op: Operator, taus, grid, phi, bound: float, store: bool):
     """One run as :func:`delaysusp.simulation._pypath.integrate_python`, or ``None`` if it cannot.
 
@@ -130,10 +152,8 @@ def integrate_blocks(op: Operator, taus, grid, phi, bound: float, store: bool):
     taus = np.asarray(taus, dtype=float)
     t, _, _, ws, wm, we = grid
     n, K, m_in, p, N = op.n, op.K, op.m, op.p, t.size - 1
-    if op.J or K == 0 or not np.all(taus > 0.0):
-        return None
     hs = np.diff(t)
-    if float(np.min(taus)) < MIN_BLOCK * float(np.max(hs)):
+    if not applies(op, taus, float(np.max(hs))):
         return None
     th = t[:-1] + 0.5 * hs
     # The last history row any step needs: its end query t_{i+1} - tau, interval j, row j + 1.
@@ -149,7 +169,8 @@ def integrate_blocks(op: Operator, taus, grid, phi, bound: float, store: bool):
     c = op.output[:, :n]
     cd = np.stack([op.output[:, n + k * n : n + (k + 1) * n] for k in range(K)])  # (K, p, n)
     d = op.output[:, n + K * n : n + K * n + m_in]
-    w3 = np.stack([np.asarray(w, dtype=float).reshape(N, m_in) for w in (ws, wm, we)])
+    w3 = [np.asarray(w, dtype=float).reshape(N, m_in) for w in (ws, wm, we)]  # no copies
+    longest = max(1, min(MAX_BLOCK, MAX_BLOCK_ROWS // n))
     # Steps of equal length (to rounding) share a step map.
     h0 = float(np.median(hs))
     key = np.rint(hs / (h0 * _SAME_STEP)).astype(np.int64)
@@ -181,21 +202,24 @@ def integrate_blocks(op: Operator, taus, grid, phi, bound: float, store: bool):
         if chunk is None or i0 >= chunk[1]:
             hi = min(N, i0 + _CHUNK)
             index, weight, past = _lookups(t, th, taus, i0, hi, rows)
-            known = w3[:, i0:hi] @ e.T  # (3, L, n): E w at the three stage times
+            known = np.stack([w[i0:hi] @ e.T for w in w3])  # (3, L, n): E w at the stage times
             chunk = (i0, hi, index, weight, past, known)
         c0, c1, index, weight, past, known = chunk
         at = int(np.searchsorted(cuts, i0, side="right"))
         nxt = int(cuts[at]) if at < cuts.size else N
-        i1 = min(int(np.searchsorted(need, i0, side="right")), i0 + MAX_BLOCK, nxt, c1)
+        i1 = min(int(np.searchsorted(need, i0, side="right")), i0 + longest, nxt, c1)
         lo, hi = i0 - c0, i1 - c0
         u = known[:, lo:hi] + delayed(
             index[..., lo:hi], weight[..., lo:hi], past[..., lo:hi], b
         )  # (3, L, n): u1, u2, u4 of each step
         q = int(cls[i0])
         mlen = i1 - i0
-        if (q, mlen) not in block_cache:
-            block_cache[(q, mlen)] = _block_maps(r_maps[q], mlen)
-        pw, toeplitz = block_cache[(q, mlen)]
+        if (q, mlen) in block_cache:
+            pw, toeplitz = block_cache[(q, mlen)]
+        else:
+            pw, toeplitz = _block_maps(r_maps[q], mlen)
+            if mlen == longest or not block_cache:  # keep the common blocks' maps only
+                block_cache[(q, mlen)] = pw, toeplitz
         g = np.einsum("qlm,qnm->ln", u, s_maps[q])
         xs = (pw @ X[i0] + toeplitz @ g.ravel()).reshape(mlen, n)
         X[i0 + 1 : i1 + 1] = xs
@@ -214,7 +238,7 @@ def integrate_blocks(op: Operator, taus, grid, phi, bound: float, store: bool):
     for lo in range(0, steps, _CHUNK):
         hi = min(steps, lo + _CHUNK)
         index, weight, past = _lookups(t, th, taus, lo, hi, rows)
-        yd = delayed(index, weight, past, cd) + w3[:, lo:hi] @ d.T  # (3, L, p)
+        yd = delayed(index, weight, past, cd) + np.stack([w[lo:hi] @ d.T for w in w3])
         h = hs[lo:hi, None]
         xm = 0.5 * (X[lo:hi] + X[lo + 1 : hi + 1]) + 0.125 * h * (Fs[lo:hi] - Fe[lo:hi])
         ys = X[lo:hi] @ c.T + yd[0]

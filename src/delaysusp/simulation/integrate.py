@@ -255,42 +255,50 @@ def resolve_law_delays(
     return delays, np.array(out, dtype=float)
 
 
-def _choose_path(N: int, op: _operator.Operator, taus=()) -> Method:
-    """``"python"`` while the uncompiled runs of this process cost less than loading the kernel.
+def _choose_path(N: int, op: _operator.Operator, taus=(), blocks: bool = False) -> Method:
+    """The cheapest path for this run, given what this process has run and what is cached.
 
-    Once numba is imported and this system's kernel is cached (or loaded), or a
-    run (or the runs so far) would take longer uncompiled than
-    :data:`PYTHON_BUDGET`, the compiled kernel is cheaper: a sweep switches
-    after its first runs, a single short run never imports numba. While
-    numba's cache holds no kernel for the system's pattern
-    (:func:`delaysusp.simulation._codegen.is_cached`; first run after
-    installation, a new system, a fresh ``NUMBA_CACHE_DIR``), passing
-    :data:`PYTHON_BUDGET` starts the compile in a background process
-    (:mod:`delaysusp.simulation._background`) and the runs stay uncompiled
-    until it is cached; only a single run that alone would cost the
-    uncompiled path more than :data:`COMPILE_BUDGET` (what compiling costs)
-    compiles in the foreground. No run waits for a compile that the
-    uncompiled path would beat.
+    The uncompiled paths (``"blocks"`` where ``blocks`` says the block path
+    takes the run, else ``"python"``) run until this process has spent about
+    :data:`PYTHON_BUDGET` on them, what importing numba and loading a cached
+    kernel costs; then, if numba's cache holds this system's kernel
+    (:func:`delaysusp.simulation._codegen.is_cached`), the compiled one. A single
+    short run never imports numba; a sweep switches after its first runs.
+
+    While the cache holds no kernel for the pattern (first run after
+    installation, a new system, a fresh ``NUMBA_CACHE_DIR``), passing the
+    budget starts the compile in a background process
+    (:mod:`delaysusp.simulation._background`) and the runs stay uncompiled until
+    it is cached. Only a run without the block path that alone would cost
+    ``"python"`` more than :data:`COMPILE_BUDGET` (what compiling costs)
+    compiles in the foreground. No run waits for a compile that an uncompiled
+    path would beat.
     """
     from . import _codegen
-    from ._pypath import COST_PER_TERM
 
     cached = _codegen.is_cached(op)
     if cached and "numba" in sys.modules:
         return "compiled"
-    nnz = sum(int(np.count_nonzero(M)) for M in (op.state, op.output, op.law_rows))
-    cost = N * nnz * COST_PER_TERM
+    if blocks:
+        from ._blockpath import cost as block_cost
+
+        cost, method = block_cost(op, N), "blocks"
+    else:
+        from ._pypath import COST_PER_TERM
+
+        nnz = sum(int(np.count_nonzero(M)) for M in (op.state, op.output, op.law_rows))
+        cost, method = N * nnz * COST_PER_TERM, "python"
     if cached:
         if _python_spent[0] + cost > PYTHON_BUDGET:
             return "compiled"
-    elif cost > COMPILE_BUDGET:
+    elif not blocks and cost > COMPILE_BUDGET:
         return "compiled"
     elif _python_spent[0] + cost > PYTHON_BUDGET:
         from ._background import compile_in_background
 
         compile_in_background(op, taus)
     _python_spent[0] += cost
-    return "python"
+    return method
 
 
 def _delay_blocks(dde: LinearDDE, delays: np.ndarray, law_delays=()):
@@ -420,17 +428,18 @@ def integrate_dde(
     if phi.shape != (n,) or not np.all(np.isfinite(phi)):
         raise ValueError(f"history must be {n} finite numbers")
     N = t.size - 1
-    # estimate before allocating: X, Fs, Fe (n each), Y (p, when stored), w samples (3 m)
-    need = 8 * (N + 1) * (3 * n + (p if store else 0) + 3 * m + 4)
+    # estimate before allocating: X, Fs, Fe (n each) and the block path's copy of X (n),
+    # Y (p, when stored), w samples (3 m), the node grid and step indices
+    need = 8 * (N + 1) * (4 * n + (p if store else 0) + 3 * m + 7)
     if need > MAX_RUN_BYTES:
         raise ValueError(
             f"this run needs about {need / 1e9:.2g} GB ({N} steps of a {n}-state system); "
             f"at most {MAX_RUN_BYTES / 1e9:.2g} GB: pass a larger dt or a shorter duration"
         )
     if method == "auto":
-        method = _choose_path(N, op, taus)
-        if method == "python":
-            method = "blocks"
+        from ._blockpath import applies
+
+        method = _choose_path(N, op, taus, applies(op, taus, float(np.max(np.diff(t)))))
     out = None
     if method == "blocks":
         from ._blockpath import integrate_blocks

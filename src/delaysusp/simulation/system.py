@@ -34,6 +34,7 @@ from ..model.roads import Road
 from ..signals.comfort import SeatComfort, seat_comfort
 from .integrate import (
     DEFAULT_STATE_BOUND,
+    MAX_RUN_BYTES,
     Delays,
     Method,
     Trajectory,
@@ -257,6 +258,26 @@ def _input_lags(input_delays, m: int) -> np.ndarray | None:
     return lags
 
 
+def _check_size(dde: LinearDDE, nodes: int, duration: float, output_series: bool) -> None:
+    """Refuse a run whose integrator arrays and kept series exceed ``MAX_RUN_BYTES``.
+
+    The integrator's own estimate (:func:`~delaysusp.simulation.integrate.integrate_dde`:
+    states, derivatives, outputs, input samples) plus, with ``output_series``, the
+    uniform samples and the per-signal copies kept in the result (states and outputs
+    twice, the inputs, the time and the road once).
+    """
+    n, m, p = dde.order, dde.E.shape[1], dde.C.shape[0]
+    per_node = 4 * n + p + 3 * m + 7 + ((2 * (n + p) + m + 2) if output_series else 0)
+    need = 8 * nodes * per_node
+    if need > MAX_RUN_BYTES:
+        longest = duration * MAX_RUN_BYTES / need
+        raise ValueError(
+            f"this run needs about {need / 1e9:.2g} GB ({nodes - 1} steps of a {n}-state "
+            f"system, with its series); at most {MAX_RUN_BYTES / 1e9:.2g} GB: pass a larger "
+            f"dt or a shorter duration (at most {longest:.4g} s at this step)"
+        )
+
+
 def simulate_system(
     dde: LinearDDE,
     delays: Delays,
@@ -354,6 +375,7 @@ def simulate_system(
         breakpoints = np.unique(np.concatenate([breakpoints, *shifted]))
         breakpoints = breakpoints[breakpoints < duration]
     grid = prepare_grid(forcing, m, duration, dt, every, breakpoints)
+    _check_size(dde, grid[0].size, duration, output_series)
     named = dict(zip(dde.delay_names, taus.tolist(), strict=True))
     for law, value in zip(laws, law_delays.tolist(), strict=True):
         named.setdefault(law.delay, value)  # a delay only the laws read
