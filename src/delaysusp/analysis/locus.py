@@ -16,15 +16,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._util.progress import ProgressCallback, track
+from .._util.progress import ProgressCallback
 from ..model.dde import LinearDDE
 from .quasipoly import QuasiPolynomial
 from .roots import (
     MAX_NODES,
+    CharacteristicRoots,
     characteristic_roots,
     continued_roots,
     dde_from_quasi_polynomial,
     max_resolved_delay,
+    newton_continued_roots,
     required_nodes,
     resolvable,
 )
@@ -217,24 +219,18 @@ def root_locus(
         exact = np.asarray(exact_unstable_roots, dtype=np.int64).reshape(-1)
         if exact.size != T:
             raise ValueError(f"exact_unstable_roots has {exact.size} entries for {T} delays")
+    dde = system if isinstance(system, LinearDDE) else dde_from_quasi_polynomial(system)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # flagged in `converged`
+        found = _continued_locus(dde, taus, count, progress)
     roots = np.full((T, count), np.nan + 0j)
     abscissa = np.empty(T)
     resid = np.empty(T)
     nodes = np.empty(T, dtype=int)
     conv = np.empty(T, dtype=bool)
     resolved = np.empty(T, dtype=bool)
-    it = range(T)
-    it = track(it, progress, total=T)
-    dde = system if isinstance(system, LinearDDE) else dde_from_quasi_polynomial(system)
     prev = None
-    r = None
-    for k in it:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", RuntimeWarning)  # flagged in `converged`
-            if r is not None and r.converged:
-                r = continued_roots(dde, float(taus[k]), r.roots, count)
-            if r is None or not r.converged:
-                r = characteristic_roots(dde, float(taus[k]), count)
+    for k, r in enumerate(found):
         row = np.full(count, np.nan + 0j)
         row[: len(r.roots)] = r.roots
         if prev is not None:
@@ -251,3 +247,57 @@ def root_locus(
         conv[k] = r.converged
         resolved[k] = r.converged if exact is None else r.consistent_with(int(exact[k]))
     return RootLocus(taus, roots, abscissa, resid, nodes, conv, exact, resolved)
+
+
+def _checked_roots(
+    dde: LinearDDE, tau: float, previous, count: int, nodes: int
+) -> CharacteristicRoots:
+    """Roots at ``tau`` confirmed by an eigensolve: continued from ``previous`` (with the usual
+    Chebyshev nodes, then with ``nodes``, the size that resolved the last checked delay)
+    where that passes its check, else from scratch."""
+    r = None
+    if previous is not None and previous.converged:
+        r = continued_roots(dde, tau, previous.roots, count)
+        if r is None and nodes > 0:  # the size that resolved the last checked delay
+            r = continued_roots(dde, tau, previous.roots, count, min_nodes=nodes)
+    if r is None or not r.converged:
+        r = characteristic_roots(dde, tau, count)
+    return r
+
+
+def _continued_locus(
+    dde: LinearDDE, taus: np.ndarray, count: int, progress: ProgressCallback | None
+) -> list[CharacteristicRoots]:
+    """The roots at each delay: Newton continuation checked by the argument principle.
+
+    From the second delay on, the roots come from Newton's method alone, started
+    from the previous delay's, and are kept when the argument principle finds no
+    other root right of them
+    (:func:`~delaysusp.analysis.roots.newton_continued_roots`: exact roots, none
+    missed). Where that fails (a root joined the set, Newton changed branch, a
+    root on the line counted) or the system is not of rank one, the delay is
+    computed with an eigensolve (:func:`_checked_roots`).
+    """
+    T = taus.size
+    qp = None
+    if dde.is_single_delay and dde.delayed_rank() == 1:
+        from .quasipoly import quasi_polynomial_from_dde
+
+        qp = quasi_polynomial_from_dde(dde)
+    out: list[CharacteristicRoots] = []
+    nodes = 0  # the discretization that resolved the last delay that needed one
+    if progress is not None:
+        progress(0, T)
+    for k in range(T):
+        tau = float(taus[k])
+        prev = out[-1] if out else None
+        r = None
+        if prev is not None and prev.converged and qp is not None:
+            r = newton_continued_roots(dde, tau, prev.roots, count, qp=qp)
+        if r is None:
+            r = _checked_roots(dde, tau, prev, count, nodes)
+            nodes = r.nodes
+        out.append(r)
+        if progress is not None:
+            progress(k + 1, T)
+    return out

@@ -78,6 +78,7 @@ __all__ = [
     "rhp_radius",
     "count_unstable_roots",
     "spectral_unstable_count",
+    "rhp_winding_count",
     "required_nodes",
     "max_resolved_delay",
     "resolvable",
@@ -416,7 +417,9 @@ def _polished(
     )
 
 
-def continued_roots(dde: LinearDDE, tau: float, previous, count: int) -> CharacteristicRoots | None:
+def continued_roots(
+    dde: LinearDDE, tau: float, previous, count: int, *, min_nodes: int = 0
+) -> CharacteristicRoots | None:
     """The ``count`` rightmost roots at ``tau`` [s] continued from ``previous``, or ``None``.
 
     Newton's method starts from the roots at a nearby delay (``previous``); one
@@ -429,7 +432,9 @@ def continued_roots(dde: LinearDDE, tau: float, previous, count: int) -> Charact
     are polished as there, so the roots agree with it to round-off. This saves
     the finer eigensolve, 3.4 times the cost of the first. ``None`` when the
     check fails (a root entered the set, Newton jumped branches): call
-    :func:`characteristic_roots`. One delay, ``tau > 0``, the quarter car's case.
+    :func:`characteristic_roots`. ``min_nodes``:
+    discretise with at least this many nodes (a root locus passes the size that
+    resolved the previous delay). One delay, ``tau > 0``, the quarter car's case.
     """
     tau_arg, tau_eff = effective_delays(dde, float(tau))
     if not dde.is_single_delay or tau_eff == 0.0:
@@ -438,7 +443,7 @@ def continued_roots(dde: LinearDDE, tau: float, previous, count: int) -> Charact
     start = start[np.isfinite(start)]
     if start.size < count:
         return None
-    used = initial_nodes(root_scale(dde, tau_eff, None), tau_eff)
+    used = max(initial_nodes(root_scale(dde, tau_eff, None), tau_eff), min(min_nodes, MAX_NODES))
     ev = _eigvals(dde, tau_arg, used)
     wanted = _select(ev, count, None)
     tracked, ok = newton_refine(dde, start, tau_arg)
@@ -453,6 +458,108 @@ def continued_roots(dde: LinearDDE, tau: float, previous, count: int) -> Charact
     return _polished(dde, wanted, tau_arg, float(tau), count, None, used, True, [], None)
 
 
+def _newton_quasi_polynomial(
+    qp: QuasiPolynomial, s0: np.ndarray, tau: float, maxiter: int = 30
+) -> tuple[np.ndarray, np.ndarray]:
+    """Newton's method on ``D(s) = P(s) + Q(s) exp(-s tau)`` (eq. 15) from each start.
+
+    ``D`` equals ``det M(s)`` for a delayed matrix of rank one
+    (:func:`~delaysusp.analysis.quasipoly.quasi_polynomial_from_dde`), so the roots
+    are those of :func:`~delaysusp.analysis.collocation.newton_refine`, for a few
+    polynomial evaluations a step instead of a batch of linear solves. Same stop:
+    the last step below ``8 eps max(|s|, 1)``.
+    """
+    from numpy.polynomial import polynomial as npoly
+
+    def horner(c, x):  # c ascending, as QuasiPolynomial holds them
+        y = np.full_like(x, c[-1]) if len(c) else np.zeros_like(x)
+        for a in c[-2::-1]:
+            y = y * x + a
+        return y
+
+    p, q = qp.p, qp.q
+    dp, dq = npoly.polyder(p), npoly.polyder(q) if len(q) > 1 else np.zeros(0)
+    s = np.array(s0, dtype=complex)
+    real = s.imag == 0.0
+    done = np.zeros(s.shape, dtype=bool)
+    for _ in range(maxiter):
+        if done.all():
+            break
+        z = np.exp(-s * tau)
+        qs = horner(q, s)
+        d = horner(p, s) + qs * z
+        dd = horner(dp, s) + (horner(dq, s) - tau * qs) * z
+        with np.errstate(divide="ignore", invalid="ignore"):
+            step = np.where(done, 0.0, d / dd)
+        step = np.where(np.isfinite(step), step, 0.0)
+        step = np.where(real, step.real, step)
+        s = s - step
+        done |= np.abs(step) <= 8 * np.finfo(float).eps * np.maximum(np.abs(s), 1.0)
+    return s, done
+
+
+def _shifted(qp: QuasiPolynomial, c: float, tau: float) -> QuasiPolynomial:
+    """``D(s + c) = P(s + c) + Q(s + c) exp(-c tau) exp(-s tau)``: its zeros right of the
+    imaginary axis are those of ``D`` right of ``Re s = c``."""
+    from numpy.polynomial import Polynomial
+
+    shift = Polynomial([c, 1.0])
+    p = Polynomial(qp.p)(shift).coef
+    q = Polynomial(qp.q)(shift).coef * math.exp(-c * tau) if len(qp.q) else qp.q
+    return QuasiPolynomial(p, q)
+
+
+def newton_continued_roots(
+    dde: LinearDDE, tau: float, previous, count: int, *, qp: QuasiPolynomial | None = None
+) -> CharacteristicRoots | None:
+    """The ``count`` rightmost roots at ``tau`` [s] by Newton's method from ``previous`` alone.
+
+    No eigensolve: each root of ``previous`` (at a nearby delay) is polished on
+    ``det M(s) = 0`` at ``tau`` (Jacobi's formula, as in :func:`continued_roots`), so
+    every returned root is an exact root to round-off. What Newton cannot see is a
+    root that joins the ``count`` rightmost from the left; with ``qp``, the
+    quasi-polynomial of ``dde`` (rank one), the argument principle counts the
+    roots right of a line just left of the set (:func:`rhp_winding_count` of
+    ``D(s + c)``) and the set is returned only if none is missing; the scalar
+    Newton step on ``qp`` is used too. Without ``qp`` the caller must check the
+    set otherwise. ``None`` when a Newton iteration did not converge, two starts
+    reached the same root, a root moved by more than a tenth of its distance to
+    the nearest other start (a branch jump) or the count disagrees. ``nodes`` of
+    the result is 0: no discretization was used.
+    """
+    tau_arg, tau_eff = effective_delays(dde, float(tau))
+    if not dde.is_single_delay or tau_eff == 0.0:
+        return None
+    start = np.asarray(previous, dtype=complex)
+    start = start[np.isfinite(start)]
+    if start.size < count:
+        return None
+    if qp is not None:
+        tracked, ok = _newton_quasi_polynomial(qp, start, tau_eff)
+    else:
+        tracked, ok = newton_refine(dde, start, tau_arg)
+    if not np.all(ok):
+        return None
+    gap = np.abs(start[:, None] - start[None, :]) + np.diag(np.full(start.size, np.inf))
+    nearest = np.minimum(gap.min(axis=1), np.abs(start - start.conj()) + (start.imag == 0) * 1e300)
+    if np.any(np.abs(tracked - start) > 0.1 * nearest):
+        return None
+    tracked = np.where(np.abs(tracked.imag) <= 1e-13 * np.abs(tracked), tracked.real, tracked)
+    tracked = np.where(tracked.imag < 0, tracked.conj(), tracked)
+    if _distinct(tracked).size != tracked.size:
+        return None
+    tracked = tracked[np.argsort(-tracked.real, kind="stable")][:count]
+    if qp is not None:
+        # none missed: as many roots right of the set's edge as continued (argument principle)
+        edge = float(tracked.real.min()) - 1e-3 * (float(np.abs(tracked).max()) + 1.0)
+        found = int(np.where(np.abs(tracked.imag) > 0, 2, 1).sum())
+        if rhp_winding_count(_shifted(qp, edge, tau_eff), tau_eff) != found:
+            return None
+    ok = np.ones(tracked.size, dtype=bool)
+    res = backward_error(dde, tracked, tau_arg)
+    return CharacteristicRoots(float(tau), tracked, res, 0, True, ok, [], None)
+
+
 def _distinct(s: np.ndarray) -> np.ndarray:
     """Indices of the first of each group of (numerically) equal roots."""
     keep: list[int] = []
@@ -460,6 +567,111 @@ def _distinct(s: np.ndarray) -> np.ndarray:
         if not any(abs(v - s[j]) <= 1e-9 * (abs(v) + 1.0) for j in keep):
             keep.append(i)
     return np.array(keep, dtype=int)
+
+
+#: Largest distance of a winding number from an integer that is still read as that integer.
+_WINDING_TOL = 0.05
+#: Largest phase step [rad] of ``H(i w)`` between two samples of the winding count.
+_PHASE_STEP = 0.3
+
+
+def rhp_winding_count(qp: QuasiPolynomial, tau: float) -> int | None:
+    """Roots of ``D(s) = P(s) + Q(s) exp(-s tau)`` with ``Re s > 0`` by the argument principle.
+
+    ``H(s) = D(s) / P(s) = 1 + Q(s) exp(-s tau) / P(s)`` has the zeros of ``D``
+    and the zeros of ``P`` as poles in the right half plane, so
+    ``Z_D = Z_P - (1/pi) Delta arg H(i w), w: 0 -> inf`` (the contour down the
+    imaginary axis and round the right half plane; ``H(-i w)`` is the conjugate of
+    ``H(i w)`` and ``H -> 1`` on the large semicircle: Henrici, *Applied and
+    Computational Complex Analysis* I, section 4.10). Beyond the radius
+    ``R`` of :func:`rhp_radius`, ``|Q(s)| < |P(s)|`` (its Cauchy-type bound), so
+    ``|H - 1| < 1`` there and the phase left from ``R`` to infinity is the
+    principal value of ``arg H(i R)``: only ``[0, R]`` is sampled, at most
+    :data:`_PHASE_STEP` rad of phase apart (refined where needed). Nothing of the
+    collocation is used: an independent count.
+
+    Returns
+    -------
+    int or None
+        The count; ``None`` where it cannot be stood behind: a root of ``D`` or ``P``
+        on (or within round-off of) the imaginary axis, a phase not resolved, or a
+        winding number not within :data:`_WINDING_TOL` of an integer.
+    """
+    if not qp.is_retarded or tau <= 0.0:
+        return None
+    p_roots = np.roots(qp.p[::-1]) if qp.degree else np.zeros(0)
+    scale = max(float(np.max(np.abs(p_roots), initial=0.0)), 1.0)
+    if np.any(np.abs(p_roots.real) <= 1e-9 * scale):
+        return None  # a pole of H on the axis
+    z_p = int(np.count_nonzero(p_roots.real > 0))
+    dde = dde_from_quasi_polynomial(qp)
+    w_max = max(rhp_radius(dde), scale) * (1.0 + 1e-6) + 1.0
+    # exp(-i w tau) turns by 0.1 rad per sample; P's roots are resolved by the refinement
+    n = int(min(2e5, math.ceil(w_max * tau / 0.1) + 400))
+    w = np.linspace(0.0, w_max, n)
+
+    def h_of(w):
+        s = 1j * w
+        return 1.0 + qp.Q(s) * np.exp(-s * tau) / qp.P(s)
+
+    h = h_of(w)
+    for _ in range(30):
+        step = np.angle(h[1:] / h[:-1])
+        bad = np.abs(step) > _PHASE_STEP
+        if not np.any(bad):
+            break
+        if w.size > 2e6:
+            return None
+        mid = 0.5 * (w[:-1][bad] + w[1:][bad])
+        w = np.concatenate([w, mid])
+        order = np.argsort(w, kind="stable")
+        w, h = w[order], np.concatenate([h, h_of(mid)])[order]
+    else:
+        return None
+    if np.min(np.abs(h)) <= 1e-9 * np.max(np.abs(h)):
+        return None  # a root of D on the axis: no winding number
+    delta = float(np.sum(step))  # the change of arg H from 0 to i R
+    delta -= float(np.angle(h[-1]))  # |H - 1| < 1 beyond R: arg H -> 0 without another turn
+    count = z_p - delta / math.pi
+    if abs(count - round(count)) > _WINDING_TOL:
+        return None
+    return int(round(count))
+
+
+def _verified_unstable_count(dde: LinearDDE, tau, max_nodes: int) -> int | None:
+    """Roots with ``Re s > 0`` from one coarse discretization, Newton, and the winding count.
+
+    The eigenvalues of the starting discretization of :func:`characteristic_roots`
+    (sized for every root within :func:`rhp_radius`) near or right of the axis are
+    polished by Newton's method on ``det M(s)``, which makes them exact roots; the
+    distinct ones with ``Re s > 0`` are counted. The finer discretization that
+    would check the coarse one is replaced by an independent check, the argument
+    principle on the exact quasi-polynomial (:func:`rhp_winding_count`): only a
+    count both agree on is returned, else ``None`` (then the checked path runs).
+    The finer eigensolve costs 3.4 times the coarse one. One delay of rank one.
+    """
+    if not dde.is_single_delay or dde.delayed_rank() != 1:
+        return None
+    tau_arg, tau_eff = effective_delays(dde, tau)
+    if tau_eff == 0.0:
+        return None
+    from .quasipoly import quasi_polynomial_from_dde
+
+    winding = rhp_winding_count(quasi_polynomial_from_dde(dde), tau_eff)
+    if winding is None:
+        return None
+    margin = 1e-6 * max(1.0, 1.0 / tau_eff)
+    scale = root_scale(dde, tau_eff, -margin)
+    ev = _upper(_eigvals(dde, tau_arg, initial_nodes(scale, tau_eff, max_nodes)))
+    # a coarse eigenvalue may sit a little left of its root: take a band left of the axis
+    near = ev[(ev.real >= -0.05 * (np.abs(ev) + 1.0)) & (np.abs(ev) <= 1.5 * scale)]
+    refined, ok = newton_refine(dde, near, tau_arg)
+    refined = refined[ok & (np.abs(refined - near) <= 0.1 * (np.abs(near) + 1.0))]
+    refined = np.where(refined.imag < 0, refined.conj(), refined)
+    refined = refined[_distinct(refined)] if refined.size else refined
+    unstable = refined[refined.real > 0]
+    spectral = int(np.where(np.abs(unstable.imag) > 1e-13 * np.abs(unstable), 2, 1).sum())
+    return spectral if spectral == winding else None
 
 
 def _unstable_roots(dde: LinearDDE, tau, max_nodes: int) -> CharacteristicRoots:
@@ -481,6 +693,9 @@ def count_unstable_roots(
     says when it does not).
     """
     dde = system if isinstance(system, LinearDDE) else dde_from_quasi_polynomial(system)
+    fast = _verified_unstable_count(dde, tau, max_nodes)
+    if fast is not None:
+        return fast
     return _unstable_roots(dde, tau, max_nodes).unstable_count
 
 
@@ -496,6 +711,9 @@ def spectral_unstable_count(
     dde = system if isinstance(system, LinearDDE) else dde_from_quasi_polynomial(system)
     if not resolvable(dde, tau, re_min=-1.0, max_nodes=max_nodes):
         return None
+    fast = _verified_unstable_count(dde, tau, max_nodes)
+    if fast is not None:
+        return fast
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
         res = _unstable_roots(dde, tau, max_nodes)
