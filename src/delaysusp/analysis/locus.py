@@ -11,6 +11,7 @@ third of the time.
 
 from __future__ import annotations
 
+import itertools
 import warnings
 from dataclasses import dataclass
 
@@ -191,8 +192,6 @@ def root_locus(
         locus would take more than :data:`MAX_LOCUS_WORK` (:func:`locus_work`);
         the message states the limit.
     """
-    from scipy.optimize import linear_sum_assignment  # 0.35 s of imports: only when run
-
     taus = np.asarray(taus, dtype=float).reshape(-1)
     if taus.size == 0:
         raise ValueError("taus must not be empty")
@@ -237,8 +236,7 @@ def root_locus(
             # match branches to the previous delay (Hungarian assignment on distance)
             cost = np.abs(prev[:, None] - row[None, :])
             cost = np.where(np.isfinite(cost), cost, 1e300)
-            _, cols = linear_sum_assignment(cost)
-            row = row[cols]
+            row = row[_assignment(cost)]
         roots[k] = row
         prev = row
         abscissa[k] = r.spectral_abscissa
@@ -247,6 +245,23 @@ def root_locus(
         conv[k] = r.converged
         resolved[k] = r.converged if exact is None else r.consistent_with(int(exact[k]))
     return RootLocus(taus, roots, abscissa, resid, nodes, conv, exact, resolved)
+
+
+def _assignment(cost: np.ndarray) -> np.ndarray:
+    """Column of each row in the assignment of least total ``cost`` (square matrix).
+
+    Up to 6 branches by trying every permutation (720 at most, one numpy sum):
+    ``scipy.optimize`` takes 0.4-1 s to import for this alone; beyond, its
+    Hungarian ``linear_sum_assignment`` (same optimum).
+    """
+    n = cost.shape[0]
+    if n > 6:
+        from scipy.optimize import linear_sum_assignment
+
+        return linear_sum_assignment(cost)[1]
+    perms = np.array(list(itertools.permutations(range(n))), dtype=int).reshape(-1, n)
+    total = cost[np.arange(n), perms].sum(axis=1)
+    return perms[int(np.argmin(total))]
 
 
 def _checked_roots(

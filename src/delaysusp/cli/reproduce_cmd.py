@@ -90,20 +90,25 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out)
     _check_destination(out)
 
-    from ..report.prose import comparison_counts_text
-    from ..report.writer import WRITE_STEPS, NotAReportError, write_report
-    from ..studies import paper
+    from ..report.worker import report_worker
 
     t0 = time.perf_counter()
-    total = paper.STUDY_STEPS + WRITE_STEPS
-    with progress_bar("reproduce", quiet=args.quiet, unit="step") as bar:
-        try:
-            study = paper.run_study(progress=_part(bar, 0, total))
-            written = write_report(study, out, progress=_part(bar, paper.STUDY_STEPS, total))
-        except NotAReportError as exc:  # files added while the study ran
-            raise _destination_error(out, exc) from None
-        except OSError as exc:
-            raise CliError(f"cannot write the report to {out}: {exc}") from None
+    with report_worker() as helper:  # starts first: its imports overlap ours
+        from ..report.prose import comparison_counts_text
+        from ..report.writer import WRITE_STEPS, NotAReportError, write_report
+        from ..studies import paper
+
+        total = paper.STUDY_STEPS + WRITE_STEPS
+        with progress_bar("reproduce", quiet=args.quiet, unit="step") as bar:
+            try:
+                study = paper.run_study(progress=_part(bar, 0, total), executor=helper)
+                written = write_report(
+                    study, out, progress=_part(bar, paper.STUDY_STEPS, total), executor=helper
+                )
+            except NotAReportError as exc:  # files added while the study ran
+                raise _destination_error(out, exc) from None
+            except OSError as exc:
+                raise CliError(f"cannot write the report to {out}: {exc}") from None
     seconds = time.perf_counter() - t0
     stable, unstable = study.cr_stable, study.cr_unstable
     windows = ", ".join(

@@ -10,6 +10,7 @@ and closed, never shown.
 from __future__ import annotations
 
 from collections.abc import Callable, Iterator
+from concurrent.futures import Executor
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -26,7 +27,14 @@ from ..signals.timefreq import Spectrogram
 from ..studies.paper import CR_STABLE, CR_UNSTABLE, DampingCase, PaperStudy
 from ..studies.paper.data import PAPER_SPECTROGRAM_FIGURE
 
-__all__ = ["ReportFigure", "ReportFigures", "REPORT_FIGURES", "save_report_figures"]
+__all__ = [
+    "ReportFigure",
+    "ReportFigures",
+    "REPORT_FIGURES",
+    "HELPER_SHARE",
+    "save_report_figures",
+    "draw_figures",
+]
 
 DPI = 100
 
@@ -234,6 +242,7 @@ def save_report_figures(
     out_dir: str | Path,
     *,
     progress: ProgressCallback | None = None,
+    executor: Executor | None = None,
 ) -> ReportFigures:
     """Draw every figure of :data:`REPORT_FIGURES` into ``out_dir`` as PNG.
 
@@ -244,6 +253,9 @@ def save_report_figures(
         Existing directory.
     progress : callable, optional
         ``progress(done, total)`` after each figure.
+    executor : concurrent.futures.Executor, optional
+        Draws the figures of :data:`HELPER_SHARE` meanwhile (a helper process:
+        :func:`delaysusp.report.worker.report_worker`); the files are the same.
 
     Returns
     -------
@@ -251,12 +263,50 @@ def save_report_figures(
     """
     out_dir = Path(out_dir)
     total = len(REPORT_FIGURES)
-    for k, fig_def in enumerate(REPORT_FIGURES, start=1):
-        fig = fig_def.draw(study)
+    names = [f.name for f in REPORT_FIGURES]
+    helper = [n for k, n in enumerate(names) if k in HELPER_SHARE] if executor is not None else []
+    pending = executor.submit(draw_figures, study, helper, str(out_dir)) if helper else None
+    done = 0
+    try:
+        for fig_def in REPORT_FIGURES:
+            if fig_def.name in helper:
+                continue
+            _save(fig_def, study, out_dir)
+            done += 1
+            if progress is not None:
+                progress(done, total)
+    finally:
         try:
-            fig.savefig(out_dir / fig_def.file, dpi=DPI)
-        finally:
-            plt.close(fig)
-        if progress is not None:
-            progress(k, total)
+            drawn = pending.result() if pending is not None else []
+        except Exception:  # the helper died (or failed): its share here
+            drawn = draw_figures(study, helper, str(out_dir))
+    if progress is not None and drawn:
+        progress(done + len(drawn), total)
     return REPORT_FIGURES
+
+
+#: Positions in :data:`REPORT_FIGURES` of the figures a helper process draws, when there is one:
+#: about half the drawing time (fig. 4, the spectrograms of figs. 6 and 7, the root locus,
+#: the c_r = 1300 frequency response).
+HELPER_SHARE = frozenset({1, 3, 4, 6, 9})
+
+
+def _save(fig_def: ReportFigure, study: PaperStudy, out_dir: Path) -> None:
+    fig = fig_def.draw(study)
+    try:
+        # zlib level 1: the same pixels, 10 % larger files, a tenth of the drawing time saved
+        fig.savefig(out_dir / fig_def.file, dpi=DPI, pil_kwargs={"compress_level": 1})
+    finally:
+        plt.close(fig)
+
+
+def draw_figures(study: PaperStudy, names: list[str], out_dir: str) -> list[str]:
+    """Draw the figures of :data:`REPORT_FIGURES` named ``names`` into ``out_dir``; their names.
+
+    What a helper process runs for :func:`save_report_figures`.
+    """
+    wanted = set(names)
+    for fig_def in REPORT_FIGURES:
+        if fig_def.name in wanted:
+            _save(fig_def, study, Path(out_dir))
+    return list(names)

@@ -11,6 +11,7 @@ and recovers what a killed run left.
 from __future__ import annotations
 
 import json
+from concurrent.futures import Executor
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -77,9 +78,11 @@ class WrittenReport:
     files: list[str]
 
 
-def _write_contents(study: PaperStudy, tmp: Path, progress: ProgressCallback) -> list[str]:
+def _write_contents(
+    study: PaperStudy, tmp: Path, progress: ProgressCallback, executor: Executor | None
+) -> list[str]:
     """Every file of the report into ``tmp``; returns their names."""
-    figures = save_report_figures(study, tmp, progress=progress)
+    figures = save_report_figures(study, tmp, progress=progress, executor=executor)
     done = len(figures)
     rows = compare_with_paper(study)
     claims = paper_claims(study)
@@ -115,6 +118,7 @@ def write_report(
     out_dir: str | Path,
     *,
     progress: ProgressCallback | None = None,
+    executor: Executor | None = None,
 ) -> WrittenReport:
     """Write the whole report of ``study`` into ``out_dir``, replacing a previous report there.
 
@@ -133,6 +137,8 @@ def write_report(
         (a directory with the :data:`MARKER` file) and nothing else.
     progress : callable, optional
         ``progress(done, total)`` after each of :data:`WRITE_STEPS` steps.
+    executor : concurrent.futures.Executor, optional
+        Draws part of the figures meanwhile (:func:`~.figures.save_report_figures`).
 
     Returns
     -------
@@ -153,6 +159,6 @@ def write_report(
     report = progress if progress is not None else (lambda _done, _total: None)
     with build_directory(out) as tmp:
         report(0, WRITE_STEPS)
-        files = _write_contents(study, tmp, lambda done, _n: report(done, WRITE_STEPS))
+        files = _write_contents(study, tmp, lambda done, _n: report(done, WRITE_STEPS), executor)
         swap_into_place(tmp, out)
     return WrittenReport(out, out / "report.html", out / "report.md", out / "results.json", files)

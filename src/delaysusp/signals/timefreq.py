@@ -18,7 +18,6 @@ from dataclasses import dataclass, field
 from typing import Literal
 
 import numpy as np
-from scipy.signal import ShortTimeFFT, get_window
 
 __all__ = [
     "Spectrogram",
@@ -238,6 +237,10 @@ def spectrogram(
     hop = max(nperseg // 4, 1) if hop is None else int(hop)
     if hop < 1 or hop > nperseg:
         raise ValueError(f"hop must be in [1, {nperseg}] samples, got {hop}")
+    # imported here: scipy.signal takes 0.5-1.1 s to import (scipy 1.17), and only a
+    # spectrogram needs it
+    from scipy.signal import ShortTimeFFT, get_window
+
     win = get_window(window, nperseg, fftbins=True)
     sft = ShortTimeFFT(win, hop=hop, fs=fs, fft_mode="onesided", scale_to=None)
     # Sum over slices of the squared window at each sample: constant for a tight frame.

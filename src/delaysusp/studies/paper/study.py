@@ -14,6 +14,7 @@ result types are :mod:`.results`, the comparison with the printed numbers
 from __future__ import annotations
 
 import time
+from concurrent.futures import Executor
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -54,6 +55,7 @@ __all__ = [
     "COMFORT_ROAD",
     "STUDY_STEPS",
     "run_study",
+    "signal_spectra",
 ]
 
 #: Largest delay analysed [s] (covers Table 3's 1.2 s).
@@ -131,6 +133,7 @@ def run_study(
     road: SpeedBump = PAPER_FIT_BUMP,
     duration: float = PAPER_FIT_DURATION,
     progress: ProgressCallback | None = None,
+    executor: Executor | None = None,
 ) -> PaperStudy:
     """Run the paper's section 4 study and what we add.
 
@@ -146,6 +149,10 @@ def run_study(
         Simulated time and RMS window [s]; default 10 (fitted, not printed).
     progress : callable, optional
         ``progress(done, total)`` after each of :data:`STUDY_STEPS` steps.
+    executor : concurrent.futures.Executor, optional
+        Runs :func:`signal_spectra` (and its 0.5-1.1 s import of ``scipy.signal``)
+        beside the rest of the study, e.g. the helper process of
+        :func:`delaysusp.report.worker.report_worker`; the results are the same.
 
     Returns
     -------
@@ -158,10 +165,10 @@ def run_study(
     (10-100 times slower on a busy 2-core machine).
     """
     with one_blas_thread():
-        return _run_study(car, road, float(duration), progress)
+        return _run_study(car, road, float(duration), progress, executor)
 
 
-def _run_study(car, road, duration, progress) -> PaperStudy:
+def _run_study(car, road, duration, progress, executor) -> PaperStudy:
     step = _Steps(progress)
     stable = _Damping(CR_STABLE, car.with_adjustable_damping(CR_STABLE), TABLE3_DELAYS)
     unstable = _Damping(CR_UNSTABLE, car.with_adjustable_damping(CR_UNSTABLE), TABLE4_DELAYS)
@@ -181,7 +188,11 @@ def _run_study(car, road, duration, progress) -> PaperStudy:
             d.rightmost.append(characteristic_roots(dde, tau, count=3))
         step(f"simulations c_r={d.cr:g}")
 
-    spectra = _spectra(unstable)  # 5: Figs. 5-7 near the critical delay
+    # 5: Figs. 5-7 near the critical delay; in the helper process if there is one, while
+    # the root locus and the charts are computed here
+    records = _records(unstable)
+    pending = executor.submit(signal_spectra, records) if executor is not None else None
+    spectra = signal_spectra(records) if pending is None else None
     step("spectrograms")
 
     locus = root_locus(quarter_car_dde(unstable.car), np.linspace(0.0, 0.3, 151), count=4)
@@ -214,6 +225,11 @@ def _run_study(car, road, duration, progress) -> PaperStudy:
     step("half car and full car")
     real = real_damper_case(unstable.car)  # 13: tau = 0.026 s with a force-limited damper
     step("real damper limit cycle")
+    if pending is not None:
+        try:
+            spectra = pending.result()
+        except Exception:  # the helper died (or failed): the same work here
+            spectra = signal_spectra(records)
     step("done")
     return PaperStudy(
         car=car,
@@ -234,14 +250,34 @@ def _run_study(car, road, duration, progress) -> PaperStudy:
     )
 
 
-def _spectra(d: _Damping) -> tuple[SignalSpectrum, ...]:
-    """Spectrogram and band power of each output at each delay of ``d``."""
+def _records(d: _Damping) -> list[tuple[float, float, dict[str, np.ndarray]]]:
+    """``(tau, dt, {output name: samples})`` of each simulation of ``d``: what the spectra need."""
+    return [
+        (tau, r.dt, {q.name: r.signals[q.name] for q in OUTPUTS})
+        for tau, r in zip(d.delays, d.simulations, strict=True)
+    ]
+
+
+def signal_spectra(records) -> tuple[SignalSpectrum, ...]:
+    """Spectrogram and band power of each output at each delay (Figs. 5-7).
+
+    Parameters
+    ----------
+    records : list of (float, float, dict)
+        ``(tau [s], dt [s], {output name: samples})`` per simulation, as
+        :func:`run_study` hands them over (to a helper process, if it has one).
+
+    Returns
+    -------
+    tuple of SignalSpectrum
+        Delay-major, outputs in the order of :data:`~delaysusp.model.outputs.OUTPUTS`.
+    """
     out = []
-    for tau, r in zip(d.delays, d.simulations, strict=True):
-        fs = 1.0 / r.dt
+    for tau, dt, signals in records:
+        fs = 1.0 / dt
         bands = [(lo, hi) for lo, hi in zip(BAND_EDGES[:-1], BAND_EDGES[1:], strict=True)]
         bands.append((BAND_EDGES[-1], fs / 2))
         for q in OUTPUTS:
-            spec = spectrogram(r.signals[q.name], fs)
+            spec = spectrogram(signals[q.name], fs)
             out.append(SignalSpectrum(q, tau, spec, band_power(spec, bands)))
     return tuple(out)
