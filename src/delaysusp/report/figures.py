@@ -265,7 +265,10 @@ def save_report_figures(
     total = len(REPORT_FIGURES)
     names = [f.name for f in REPORT_FIGURES]
     helper = [n for k, n in enumerate(names) if k in HELPER_SHARE] if executor is not None else []
-    pending = executor.submit(draw_figures, study, helper, str(out_dir)) if helper else None
+    # the helper's figures need neither the half/full-car margins nor the limit cycle:
+    # without them it unpickles the study without importing scipy.linalg and scipy.optimize
+    light = replace(study, vehicle_margins=None, real_damper=None)
+    pending = executor.submit(draw_figures, light, helper, str(out_dir)) if helper else None
     done = 0
     try:
         for fig_def in REPORT_FIGURES:

@@ -36,7 +36,19 @@ from .data import (
     TABLE4_DELAYS,
 )
 from .results import BumpCase, Comfort, DampingCase, PaperStudy, SignalSpectrum
-from .study import STUDY_STEPS, run_study
+
+_LAZY = {"STUDY_STEPS", "run_study"}  # the computation: imported when first used
+
+
+def __getattr__(name: str):
+    # the result types and the comparison load without the whole computation (a helper
+    # process that only draws figures from a study needs no simulator, chart or solver)
+    if name in _LAZY:
+        from . import study
+
+        return getattr(study, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 
 __all__ = [
     "PAPER_PRINTED",

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -24,9 +25,11 @@ from ...model.quarter_car import QuarterCar
 from ...model.roads import ISO8608Road, SpeedBump
 from ...signals.timefreq import BandPower, Spectrogram
 from ...simulation.simulate import SimulationResult
-from ..vehicle_margins import VehicleMargins
 from .checks import CriticalCheck, CrossingCheck, SegmentCheck
-from .real_damper import RealDamperCase
+
+if TYPE_CHECKING:  # annotations only: their modules import scipy.linalg and scipy.optimize
+    from ..vehicle_margins import VehicleMargins
+    from .real_damper import RealDamperCase
 
 __all__ = ["Comfort", "BumpCase", "DampingCase", "SignalSpectrum", "PaperStudy"]
 

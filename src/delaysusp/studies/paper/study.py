@@ -34,7 +34,6 @@ from ...model.axes import Axis
 from ...model.outputs import OUTPUTS
 from ...model.quarter_car import PAPER_TABLE2, QuarterCar, quarter_car_dde
 from ...model.roads import KMH, PAPER_FIT_BUMP, PAPER_FIT_DURATION, ISO8608Road, SpeedBump
-from ...signals.timefreq import band_power, spectrogram
 from ...simulation.simulate import SimulationResult, simulate
 from ..vehicle_margins import vehicle_margins
 from .checks import (
@@ -46,7 +45,8 @@ from .checks import (
 )
 from .data import CR_STABLE, CR_UNSTABLE, TABLE3_DELAYS, TABLE4_DELAYS
 from .real_damper import real_damper_case
-from .results import BumpCase, Comfort, DampingCase, PaperStudy, SignalSpectrum
+from .results import BumpCase, Comfort, DampingCase, PaperStudy
+from .spectra import BAND_EDGES, signal_spectra
 
 __all__ = [
     "TAU_MAX",
@@ -62,8 +62,6 @@ __all__ = [
 TAU_MAX = 1.5
 #: Segments between switches re-counted with the spectral method up to this delay [s].
 SEGMENT_CHECK_TAU = 0.3
-#: Frequency bands [Hz] for Figs. 5-7 (the paper's 0-20 Hz first); the last ends at Nyquist.
-BAND_EDGES = (0.0, 20.0, 40.0, 100.0)
 #: Random road for the stationary comfort figure: ISO 8608 class C at 50 km/h.
 COMFORT_ROAD = ISO8608Road(road_class="C", speed_m_s=50.0 * KMH)
 #: Number of steps :func:`run_study` reports through ``progress``.
@@ -256,28 +254,3 @@ def _records(d: _Damping) -> list[tuple[float, float, dict[str, np.ndarray]]]:
         (tau, r.dt, {q.name: r.signals[q.name] for q in OUTPUTS})
         for tau, r in zip(d.delays, d.simulations, strict=True)
     ]
-
-
-def signal_spectra(records) -> tuple[SignalSpectrum, ...]:
-    """Spectrogram and band power of each output at each delay (Figs. 5-7).
-
-    Parameters
-    ----------
-    records : list of (float, float, dict)
-        ``(tau [s], dt [s], {output name: samples})`` per simulation, as
-        :func:`run_study` hands them over (to a helper process, if it has one).
-
-    Returns
-    -------
-    tuple of SignalSpectrum
-        Delay-major, outputs in the order of :data:`~delaysusp.model.outputs.OUTPUTS`.
-    """
-    out = []
-    for tau, dt, signals in records:
-        fs = 1.0 / dt
-        bands = [(lo, hi) for lo, hi in zip(BAND_EDGES[:-1], BAND_EDGES[1:], strict=True)]
-        bands.append((BAND_EDGES[-1], fs / 2))
-        for q in OUTPUTS:
-            spec = spectrogram(signals[q.name], fs)
-            out.append(SignalSpectrum(q, tau, spec, band_power(spec, bands)))
-    return tuple(out)
