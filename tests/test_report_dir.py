@@ -34,7 +34,7 @@ def fake_contents(monkeypatch):
     """``write_report`` writes report.html (holding ``version``) and results.json, no study."""
     state = {"version": "v1", "during": None}
 
-    def contents(study, tmp, progress):
+    def contents(study, tmp, progress, executor=None):
         (tmp / "report.html").write_text(state["version"], encoding="utf-8")
         (tmp / "results.json").write_text("{}\n", encoding="utf-8")
         if state["during"] is not None:

@@ -614,7 +614,15 @@ def rhp_winding_count(qp: QuasiPolynomial, tau: float) -> int | None:
         s = 1j * w
         return 1.0 + qp.Q(s) * np.exp(-s * tau) / qp.P(s)
 
+    with np.errstate(divide="ignore", invalid="ignore"):  # a zero of D or P: refused below
+        return _winding(h_of, w, z_p)
+
+
+def _winding(h_of, w: np.ndarray, z_p: int) -> int | None:
+    """The count of :func:`rhp_winding_count` from ``H`` sampled on ``w`` (refined)."""
     h = h_of(w)
+    if not np.all(np.isfinite(h)):
+        return None
     for _ in range(30):
         step = np.angle(h[1:] / h[:-1])
         bad = np.abs(step) > _PHASE_STEP
@@ -626,6 +634,8 @@ def rhp_winding_count(qp: QuasiPolynomial, tau: float) -> int | None:
         w = np.concatenate([w, mid])
         order = np.argsort(w, kind="stable")
         w, h = w[order], np.concatenate([h, h_of(mid)])[order]
+        if not np.all(np.isfinite(h)):
+            return None
     else:
         return None
     if np.min(np.abs(h)) <= 1e-9 * np.max(np.abs(h)):

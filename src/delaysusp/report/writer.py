@@ -79,7 +79,7 @@ class WrittenReport:
 
 
 def _write_contents(
-    study: PaperStudy, tmp: Path, progress: ProgressCallback, executor: Executor | None
+    study: PaperStudy, tmp: Path, progress: ProgressCallback, executor: Executor | None = None
 ) -> list[str]:
     """Every file of the report into ``tmp``; returns their names."""
     figures = save_report_figures(study, tmp, progress=progress, executor=executor)
@@ -159,6 +159,7 @@ def write_report(
     report = progress if progress is not None else (lambda _done, _total: None)
     with build_directory(out) as tmp:
         report(0, WRITE_STEPS)
-        files = _write_contents(study, tmp, lambda done, _n: report(done, WRITE_STEPS), executor)
+        done = lambda k, _n: report(k, WRITE_STEPS)  # noqa: E731
+        files = _write_contents(study, tmp, done, executor=executor)
         swap_into_place(tmp, out)
     return WrittenReport(out, out / "report.html", out / "report.md", out / "results.json", files)
