@@ -1,12 +1,16 @@
 """Root locus in the delay: rightmost characteristic roots tracked over tau.
 
-From the second delay on, the roots are continued by Newton's method from the
-previous delay's and verified by one eigensolve
-(:func:`~delaysusp.analysis.roots.continued_roots`); where that check fails
-(a root joins the rightmost set, Newton changes branch) the delay is computed
-from scratch by :func:`~delaysusp.analysis.roots.characteristic_roots`, whose
-convergence check costs 4.4 eigensolves' worth. Same roots to round-off, a
-third of the time.
+From the second delay on, the roots are continued by Newton's method on the
+exact quasi-polynomial from the previous delay's, and kept when the argument
+principle counts no other root right of them
+(:func:`~delaysusp.analysis.roots.newton_continued_roots`): exact roots, none
+missed, no eigensolve. Where that fails (a root joins the rightmost set,
+Newton changes branch, a system of delayed rank > 1) the delay takes one
+eigensolve that the continued roots verify
+(:func:`~delaysusp.analysis.roots.continued_roots`), and where that check
+fails too, :func:`~delaysusp.analysis.roots.characteristic_roots` from
+scratch, whose convergence check costs 4.4 eigensolves' worth. The same roots
+as from scratch at every delay, to round-off (tests/test_roots_continuation.py).
 """
 
 from __future__ import annotations

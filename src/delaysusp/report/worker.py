@@ -51,7 +51,7 @@ def free_cores() -> float:
         cores = os.cpu_count() or 1
     try:
         load = os.getloadavg()[0]
-    except OSError:
+    except (AttributeError, OSError):  # not on this platform
         load = 0.0
     return max(cores - load, 0.0)
 
