@@ -498,15 +498,36 @@ def _newton_quasi_polynomial(
     return s, done
 
 
+def _taylor_shift(c: np.ndarray, a: float) -> np.ndarray:
+    """Ascending coefficients of ``s -> c(s + a)`` (repeated synthetic division, Horner)."""
+    out = np.array(c, dtype=float)
+    n = out.size
+    for k in range(n - 1):
+        for j in range(n - 2, k - 1, -1):
+            out[j] += a * out[j + 1]
+    return out
+
+
 def _shifted(qp: QuasiPolynomial, c: float, tau: float) -> QuasiPolynomial:
     """``D(s + c) = P(s + c) + Q(s + c) exp(-c tau) exp(-s tau)``: its zeros right of the
     imaginary axis are those of ``D`` right of ``Re s = c``."""
-    from numpy.polynomial import Polynomial
+    q = _taylor_shift(qp.q, c) * math.exp(-c * tau) if len(qp.q) else qp.q
+    return QuasiPolynomial(_taylor_shift(qp.p, c), q)
 
-    shift = Polynomial([c, 1.0])
-    p = Polynomial(qp.p)(shift).coef
-    q = Polynomial(qp.q)(shift).coef * math.exp(-c * tau) if len(qp.q) else qp.q
-    return QuasiPolynomial(p, q)
+
+def _rhp_bound(qp: QuasiPolynomial) -> float:
+    """Radius beyond which ``|Q(s)| < |P(s)|``: the bound of :func:`rhp_radius`, from ``qp``.
+
+    The positive root of ``|p_n| r^n - sum_{k<n} (|p_k| + |q_k|) r^k`` (Cauchy).
+    """
+    p = np.abs(qp.p)
+    q = np.zeros_like(p)
+    q[: len(qp.q)] = np.abs(qp.q)
+    c = -(p + q)
+    c[-1] = p[-1]
+    roots = np.roots(c[::-1])
+    real = roots[np.abs(roots.imag) <= 1e-9 * np.maximum(np.abs(roots), 1.0)].real
+    return float(max(real.max(initial=0.0), 0.0)) * (1.0 + 1e-9)
 
 
 def newton_continued_roots(
@@ -604,8 +625,7 @@ def rhp_winding_count(qp: QuasiPolynomial, tau: float) -> int | None:
     if np.any(np.abs(p_roots.real) <= 1e-9 * scale):
         return None  # a pole of H on the axis
     z_p = int(np.count_nonzero(p_roots.real > 0))
-    dde = dde_from_quasi_polynomial(qp)
-    w_max = max(rhp_radius(dde), scale) * (1.0 + 1e-6) + 1.0
+    w_max = max(_rhp_bound(qp), scale) * (1.0 + 1e-6) + 1.0
     # exp(-i w tau) turns by 0.1 rad per sample; P's roots are resolved by the refinement
     n = int(min(2e5, math.ceil(w_max * tau / 0.1) + 400))
     w = np.linspace(0.0, w_max, n)

@@ -6,5 +6,7 @@
 * :mod:`.figures`: the PNG figures (matplotlib);
 * :mod:`.writer`: the report's files, results.json and the CSV files;
 * :mod:`.directory`: which directory may be replaced, the swap into place,
-  and the recovery of what a killed run left.
+  and the recovery of what a killed run left;
+* :mod:`.worker`: the helper process that computes the spectrograms and draws
+  half the figures beside the study when a core is free.
 """
