@@ -148,16 +148,17 @@ def report_worker(*, enabled: bool | None = None) -> Iterator[HelperProcess | No
     Parameters
     ----------
     enabled : bool, optional
-        Force the helper on or off; by default it is used when at least half a
-        core is free (:func:`free_cores`): on a busy machine a second process
-        only adds its start-up to the shared CPU time.
+        Force the helper on or off; by default it is used when a whole core is
+        free (:func:`free_cores`): on a busy machine a second process only adds
+        its start-up to the shared CPU time (measured with a 1-minute load of 3
+        on 2 cores: 21.1 s with it against 17.8 s without).
 
     Yields
     ------
     HelperProcess or None
         Shut down on exit.
     """
-    use = free_cores() >= 0.5 if enabled is None else enabled
+    use = free_cores() >= 1.0 if enabled is None else enabled
     if not use:
         yield None
         return
