@@ -1,30 +1,37 @@
 """Root locus in the delay: rightmost characteristic roots tracked over tau.
 
-From the second delay on, the roots are continued by Newton's method from the
-previous delay's and verified by one eigensolve
-(:func:`~delaysusp.analysis.roots.continued_roots`); where that check fails
-(a root joins the rightmost set, Newton changes branch) the delay is computed
-from scratch by :func:`~delaysusp.analysis.roots.characteristic_roots`, whose
-convergence check costs 4.4 eigensolves' worth. Same roots to round-off, a
-third of the time.
+From the second delay on, the roots are continued by Newton's method on the
+exact quasi-polynomial from the previous delay's, and kept when the argument
+principle counts no other root right of them
+(:func:`~delaysusp.analysis.roots.newton_continued_roots`): exact roots, none
+missed, no eigensolve. Where that fails (a root joins the rightmost set,
+Newton changes branch, a system of delayed rank > 1) the delay takes one
+eigensolve that the continued roots verify
+(:func:`~delaysusp.analysis.roots.continued_roots`), and where that check
+fails too, :func:`~delaysusp.analysis.roots.characteristic_roots` from
+scratch, whose convergence check costs 4.4 eigensolves' worth. The same roots
+as from scratch at every delay, to round-off (tests/test_roots_continuation.py).
 """
 
 from __future__ import annotations
 
+import itertools
 import warnings
 from dataclasses import dataclass
 
 import numpy as np
 
-from .._util.progress import ProgressCallback, track
+from .._util.progress import ProgressCallback
 from ..model.dde import LinearDDE
 from .quasipoly import QuasiPolynomial
 from .roots import (
     MAX_NODES,
+    CharacteristicRoots,
     characteristic_roots,
     continued_roots,
     dde_from_quasi_polynomial,
     max_resolved_delay,
+    newton_continued_roots,
     required_nodes,
     resolvable,
 )
@@ -189,8 +196,6 @@ def root_locus(
         locus would take more than :data:`MAX_LOCUS_WORK` (:func:`locus_work`);
         the message states the limit.
     """
-    from scipy.optimize import linear_sum_assignment  # 0.35 s of imports: only when run
-
     taus = np.asarray(taus, dtype=float).reshape(-1)
     if taus.size == 0:
         raise ValueError("taus must not be empty")
@@ -217,32 +222,25 @@ def root_locus(
         exact = np.asarray(exact_unstable_roots, dtype=np.int64).reshape(-1)
         if exact.size != T:
             raise ValueError(f"exact_unstable_roots has {exact.size} entries for {T} delays")
+    dde = system if isinstance(system, LinearDDE) else dde_from_quasi_polynomial(system)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # flagged in `converged`
+        found = _continued_locus(dde, taus, count, progress)
     roots = np.full((T, count), np.nan + 0j)
     abscissa = np.empty(T)
     resid = np.empty(T)
     nodes = np.empty(T, dtype=int)
     conv = np.empty(T, dtype=bool)
     resolved = np.empty(T, dtype=bool)
-    it = range(T)
-    it = track(it, progress, total=T)
-    dde = system if isinstance(system, LinearDDE) else dde_from_quasi_polynomial(system)
     prev = None
-    r = None
-    for k in it:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", RuntimeWarning)  # flagged in `converged`
-            if r is not None and r.converged:
-                r = continued_roots(dde, float(taus[k]), r.roots, count)
-            if r is None or not r.converged:
-                r = characteristic_roots(dde, float(taus[k]), count)
+    for k, r in enumerate(found):
         row = np.full(count, np.nan + 0j)
         row[: len(r.roots)] = r.roots
         if prev is not None:
             # match branches to the previous delay (Hungarian assignment on distance)
             cost = np.abs(prev[:, None] - row[None, :])
             cost = np.where(np.isfinite(cost), cost, 1e300)
-            _, cols = linear_sum_assignment(cost)
-            row = row[cols]
+            row = row[_assignment(cost)]
         roots[k] = row
         prev = row
         abscissa[k] = r.spectral_abscissa
@@ -251,3 +249,74 @@ def root_locus(
         conv[k] = r.converged
         resolved[k] = r.converged if exact is None else r.consistent_with(int(exact[k]))
     return RootLocus(taus, roots, abscissa, resid, nodes, conv, exact, resolved)
+
+
+def _assignment(cost: np.ndarray) -> np.ndarray:
+    """Column of each row in the assignment of least total ``cost`` (square matrix).
+
+    Up to 6 branches by trying every permutation (720 at most, one numpy sum):
+    ``scipy.optimize`` takes 0.4-1 s to import for this alone; beyond, its
+    Hungarian ``linear_sum_assignment`` (same optimum).
+    """
+    n = cost.shape[0]
+    if n > 6:
+        from scipy.optimize import linear_sum_assignment
+
+        return linear_sum_assignment(cost)[1]
+    perms = np.array(list(itertools.permutations(range(n))), dtype=int).reshape(-1, n)
+    total = cost[np.arange(n), perms].sum(axis=1)
+    return perms[int(np.argmin(total))]
+
+
+def _checked_roots(
+    dde: LinearDDE, tau: float, previous, count: int, nodes: int
+) -> CharacteristicRoots:
+    """Roots at ``tau`` confirmed by an eigensolve: continued from ``previous`` (with the usual
+    Chebyshev nodes, then with ``nodes``, the size that resolved the last checked delay)
+    where that passes its check, else from scratch."""
+    r = None
+    if previous is not None and previous.converged:
+        r = continued_roots(dde, tau, previous.roots, count)
+        if r is None and nodes > 0:  # the size that resolved the last checked delay
+            r = continued_roots(dde, tau, previous.roots, count, min_nodes=nodes)
+    if r is None or not r.converged:
+        r = characteristic_roots(dde, tau, count)
+    return r
+
+
+def _continued_locus(
+    dde: LinearDDE, taus: np.ndarray, count: int, progress: ProgressCallback | None
+) -> list[CharacteristicRoots]:
+    """The roots at each delay: Newton continuation checked by the argument principle.
+
+    From the second delay on, the roots come from Newton's method alone, started
+    from the previous delay's, and are kept when the argument principle finds no
+    other root right of them
+    (:func:`~delaysusp.analysis.roots.newton_continued_roots`: exact roots, none
+    missed). Where that fails (a root joined the set, Newton changed branch, a
+    root on the line counted) or the system is not of rank one, the delay is
+    computed with an eigensolve (:func:`_checked_roots`).
+    """
+    T = taus.size
+    qp = None
+    if dde.is_single_delay and dde.delayed_rank() == 1:
+        from .quasipoly import quasi_polynomial_from_dde
+
+        qp = quasi_polynomial_from_dde(dde)
+    out: list[CharacteristicRoots] = []
+    nodes = 0  # the discretization that resolved the last delay that needed one
+    if progress is not None:
+        progress(0, T)
+    for k in range(T):
+        tau = float(taus[k])
+        prev = out[-1] if out else None
+        r = None
+        if prev is not None and prev.converged and qp is not None:
+            r = newton_continued_roots(dde, tau, prev.roots, count, qp=qp)
+        if r is None:
+            r = _checked_roots(dde, tau, prev, count, nodes)
+            nodes = r.nodes
+        out.append(r)
+        if progress is not None:
+            progress(k + 1, T)
+    return out
