@@ -1,22 +1,17 @@
-"""Compiled (numba) hot loop of the fixed-step RK4 delay integrator: many runs at once.
+"""The batched RK4 delay kernel: many runs at once, generated per operator pattern.
 
 :func:`rk4_batch` advances ``R`` runs that share one node grid, one input
 and one set of delays (a sweep over gains, dampers or histories) in lock
-step, the run index innermost: every operation of the scheme is a loop over
-the runs, which the compiler vectorises (AVX2 does four runs per
-instruction), and the per-step bookkeeping (interval search of the delayed
-values, first-same-as-last, breakpoints) is paid once per batch. A single
-run goes through :mod:`delaysusp.simulation._kernel_single` instead (the
-run axis of length 1 costs this kernel twice the time per step). No Python objects inside: every input is a
-float/int array or scalar. The algorithm is described in
-:mod:`delaysusp.simulation.integrate`; the plain-numpy reference path there
-implements the same steps independently, and the tests compare the two.
-
-Why this shape (measured on the 4-state quarter car, issue 14): the former
-one-run kernel spent half its samples in reference counting of the arrays
-passed to inlined helpers and of row views (``X[i]``); here the helpers take
-whole arrays and an index, once per batch step, so that cost is divided by
-``R``, and no views are made.
+step. Its code is generated from the same template as the one-run kernel
+(:func:`delaysusp.simulation._codegen.batch_source`): the step bookkeeping
+(first same as last, the interval search and Hermite weights of each delayed
+lookup, the iterations of a step longer than a delay) runs once per step for
+all runs, and each stage is a loop over the runs of straight-line scalar code
+that LLVM vectorises (AVX2: four runs per instruction). A single run goes
+through :mod:`delaysusp.simulation._kernel_single` instead. The algorithm is
+described in :mod:`delaysusp.simulation.integrate`; the plain-numpy
+reference path there implements the same steps independently, and the tests
+compare the two.
 
 Equations
 ---------
@@ -61,31 +56,51 @@ delay) through its rows of the operator. Law codes are the members of
 
 The operator ``[A | B | E | b_force]`` (and the outputs' and law inputs' rows) is built
 once by :mod:`delaysusp.simulation._operator`; the laws are
-:func:`delaysusp.simulation._laws.law_force`, compiled here. A new law adds one
+:func:`delaysusp.simulation._laws.law_force`, compiled into each generated kernel. A new law adds one
 branch there, its input rows in ``law_inputs`` and a member of ``ForceLawKind``;
 nothing in the loop changes.
 """
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
+import threading
+from pathlib import Path
+
 import numpy as np
-from numba import njit
 
-from . import _laws, _scheme
+from . import _codegen
+from ._operator import Operator
+from ._pypath import COST_PER_TERM
 
-#: The one definition of the laws (:mod:`delaysusp.simulation._laws`), compiled; scalar
-#: arguments only, so inlining it costs no reference counting.
-law_force = njit(cache=True, nogil=True, inline="always")(_laws.law_force)
-hermite_weights = njit(cache=True, nogil=True, inline="always")(_scheme.hermite_weights)
+__all__ = ["rk4_batch", "pattern", "PATH"]
 
-#: Stages of one step: 0 ``k1`` (skipped when first-same-as-last), 1-3 ``k2 .. k4``,
-#: 4 the end derivative, 5 and 6 the outputs at the midpoint and the end.
-#: Offset of each stage's time in the step [h], and where its delayed state is kept.
-_STAGE_TIME = (0.0, 0.5, 0.5, 1.0, 1.0, 0.5, 1.0)
-_STAGE_SLOT = (0, 0, 0, 1, 1, 0, 1)
+#: ``None``: the compiled kernel when numba's cache holds it; else, while compiling it would
+#: cost more than running uncompiled, each run through the uncompiled one-run kernel, and
+#: for a larger batch the same while a background process compiles it (see
+#: :func:`rk4_batch`). ``"compiled"`` or ``"uncompiled"`` force a path (tests, benchmarks).
+PATH: str | None = None
 
 
-@njit(cache=True, nogil=True)
+def pattern(n, K, m, p, laws, sr, sc, yr, yc, ur, uc) -> Operator:
+    """The :class:`Operator` of a batch's union pattern (ones where any run has a nonzero).
+
+    Its nonzeros, row-major, are the triplets' order, so the batch's values
+    ``[sv; yv; uv; c0; c1]`` are in the order of :func:`delaysusp.simulation._codegen.values`.
+    """
+    J = int(np.size(laws))
+    nz = n + K * n + m + J
+    mats = []
+    for rows, cols, count in ((sr, sc, n), (yr, yc, p), (ur, uc, 3 * J)):
+        M = np.zeros((count, nz))
+        M[np.asarray(rows, dtype=np.int64), np.asarray(cols, dtype=np.int64)] = 1.0
+        mats.append(M)
+    codes = np.asarray(laws, dtype=np.int64).reshape(J)
+    return Operator(n, K, m, p, J, *mats, codes, np.zeros(J), np.zeros(J))
+
+
 def rk4_batch(
     sr, sc, sv, yr, yc, yv, ur, uc, uv, laws, c0, c1,
     taus, t, ws, wm, we, phi, bound, X, Fs, Fe, Y, store, sumsq, peak, steps, diverged,
@@ -114,7 +129,7 @@ def rk4_batch(
         at the start (right limit) and end (left limit) of each step. With
         ``M`` rows (``Fs``, ``Fe`` too) a ring: node ``i`` in row ``i % M``, enough
         for the delays' reach (:func:`delaysusp.simulation.integrate.ring_rows`), ``Y``
-        (N+1, p, R) with the outputs at the nodes when ``store``.
+        (N+1, p, R) with the outputs at the nodes when ``store``, else (1, p, R).
     sumsq, peak : ndarray (p, R)
         Filled with ``int y^2 dt`` (Simpson per step) and ``max |y|``.
     steps, diverged : ndarray (R,)
@@ -123,222 +138,127 @@ def rk4_batch(
 
     Notes
     -----
-    One function with no array-passing helpers (each call would count
-    references of its arrays); the seven evaluations of a step run through
-    one stage loop, so the operator product, the delayed lookup and the
-    Hermite interpolant are each written once. The first stage reuses the
-    previous step's end derivative (first same as last) unless the input
-    jumps at the node or a delay is shorter than the step. A run that
-    diverges stops counting (its indices are those of the steps before) and
-    its state is reset to zero so that it stays finite while the others go
-    on; the loop ends when every run has stopped.
+    The kernel of the batch's union pattern is compiled once per pattern
+    and kept in numba's cache (:func:`delaysusp.simulation._codegen.compiled_kernel`).
+    A run that diverges stops counting (its indices are those of the steps
+    before) and goes on from zero so that it stays finite while the others
+    go on; the kernel returns when every run has stopped.
     """
-    N = t.shape[0] - 1
-    n = X.shape[1]
-    R = X.shape[2]
-    MX = X.shape[0]  # N + 1, or a ring of the last MX nodes (the delays' reach)
-    MF = Fs.shape[0]
-    p = sumsq.shape[0]
-    m = ws.shape[1]
-    K = taus.shape[0]
-    nd = K * n
-    J = laws.shape[0]
-    nw = n + nd + m  # first force in Z
-    Z = np.zeros((nw + J, R))  # stage vector [x; x_d; w; F_1 .. F_J]
-    U = np.zeros((3 * J, R))  # law inputs
-    KS = np.zeros((5, n, R))  # k1 .. k4 and the end derivative
-    YS = np.zeros((3, p, R))  # outputs at the start, midpoint and end
-    DS = np.zeros((2, nd, R))  # delayed states at the midpoint and at the end
-    live = np.ones(R, dtype=np.bool_)
-    alive = R
-    js = np.zeros(K, dtype=np.int64)  # interval of each delay's last lookup
-    j0 = np.zeros(K, dtype=np.int64)
-    tau_min = taus[0]
-    for d in range(K):
-        tau_min = min(tau_min, taus[d])
-    delay = tau_min > 0.0
-    sumsq[:, :] = 0.0
-    peak[:, :] = 0.0
-    steps[:] = N
-    diverged[:] = False
-    X[0, :, :] = phi
-    for i in range(N):
-        t0 = t[i]
-        h = t[i + 1] - t0
-        xi, xn, fi = i % MX, (i + 1) % MX, i % MF  # rows of node i, node i + 1, step i
-        overlap = delay and h > tau_min
-        same = i > 0 and not overlap
-        if same:
-            for c in range(m):
-                if ws[i, c] != we[i - 1, c]:
-                    same = False
-        if same:  # FSAL: x, x(t - tau) and w are those at the previous step's end
-            for k in range(n):
-                for q in range(R):
-                    KS[0, k, q] = KS[4, k, q]
-            for k in range(p):
-                for q in range(R):
-                    YS[0, k, q] = YS[2, k, q]
-        iters = 4 if overlap else 1  # tau < h: the step with its own interpolant, 3 corrections
-        last = 4 * iters + 3
-        for g in range(1 if same else 0, last):
-            st = 0 if g == 0 else (1 + (g - 1) % 4 if g <= 4 * iters else g - 4 * iters + 4)
-            if st == 1:
-                if g == 1:  # k1 is known: Fs, and the predictor of the step's end
-                    for d in range(K):
-                        j0[d] = js[d]
-                    for k in range(n):
-                        for q in range(R):
-                            Fs[fi, k, q] = KS[0, k, q]
-                            if overlap:
-                                X[xn, k, q] = X[xi, k, q] + h * KS[0, k, q]
-                                Fe[fi, k, q] = KS[0, k, q]
-                for d in range(K):
-                    js[d] = j0[d]
-            if st == 5 and overlap:  # the outputs from the converged interpolant of the step
-                for d in range(K):
-                    js[d] = j0[d]
-            # --- the stage state Z[0:n]
-            if st == 0 or st == 4 or st == 6:
-                r = xi if st == 0 else xn
-                for k in range(n):
-                    for q in range(R):
-                        Z[k, q] = X[r, k, q]
-            elif st == 5:  # Hermite midpoint of the finished step
-                for k in range(n):
-                    for q in range(R):
-                        Z[k, q] = 0.5 * (X[xi, k, q] + X[xn, k, q]) + 0.125 * h * (
-                            KS[0, k, q] - KS[4, k, q]
-                        )
-            else:
-                a = h if st == 3 else 0.5 * h
-                for k in range(n):
-                    for q in range(R):
-                        Z[k, q] = X[xi, k, q] + a * KS[st - 1, k, q]
-            # --- the delayed states Z[n:n+nd]: x(s - tau_d), s the stage's time
-            if not delay:
-                for k in range(n):
-                    for q in range(R):
-                        Z[n + k, q] = Z[k, q]
-            elif st == 0 or st == 1 or st == 3 or (overlap and st >= 4):
-                if st == 4:
-                    for d in range(K):
-                        js[d] = j0[d]
-                s = t0 + _STAGE_TIME[st] * h
-                icur = (i - 1 if i > 0 else 0) if st == 0 else i
-                for d in range(K):
-                    sd = s - taus[d]
-                    r0 = n + d * n
-                    if sd <= t[0]:
-                        for k in range(n):
-                            for q in range(R):
-                                Z[r0 + k, q] = phi[k, q]
-                        continue
-                    j = js[d]
-                    while j < icur and t[j + 1] < sd:
-                        j += 1
-                    js[d] = j
-                    hj = t[j + 1] - t[j]
-                    h00, h10, h01, h11 = hermite_weights((sd - t[j]) / hj, hj)
-                    ja, jb, jf = j % MX, (j + 1) % MX, j % MF
-                    for k in range(n):
-                        for q in range(R):
-                            Z[r0 + k, q] = (
-                                h00 * X[ja, k, q]
-                                + h10 * Fs[jf, k, q]
-                                + h01 * X[jb, k, q]
-                                + h11 * Fe[jf, k, q]
-                            )
-                if st != 0:
-                    slot = _STAGE_SLOT[st]
-                    for k in range(nd):
-                        for q in range(R):
-                            DS[slot, k, q] = Z[n + k, q]
-            else:
-                slot = _STAGE_SLOT[st]
-                for k in range(nd):
-                    for q in range(R):
-                        Z[n + k, q] = DS[slot, k, q]
-            # --- inputs, force, and the operator rows
-            for c in range(m):
-                if st == 0:
-                    wc = ws[i, c]
-                elif st == 1 or st == 2 or st == 5:
-                    wc = wm[i, c]
-                else:
-                    wc = we[i, c]
-                for q in range(R):
-                    Z[n + nd + c, q] = wc
-            if J > 0:  # the laws read x and x_d only: all inputs first, then the forces
-                for k in range(3 * J):
-                    for q in range(R):
-                        U[k, q] = 0.0
-                for e in range(ur.shape[0]):
-                    row, col = ur[e], uc[e]
-                    for q in range(R):
-                        U[row, q] += uv[e, q] * Z[col, q]
-                for j in range(J):
-                    b3 = 3 * j
-                    for q in range(R):
-                        Z[nw + j, q] = law_force(
-                            laws[j], c0[j, q], c1[j, q], U[b3, q], U[b3 + 1, q], U[b3 + 2, q]
-                        )
-            if st <= 4:
-                for k in range(n):
-                    for q in range(R):
-                        KS[st, k, q] = 0.0
-                for e in range(sr.shape[0]):
-                    row, col = sr[e], sc[e]
-                    for q in range(R):
-                        KS[st, row, q] += sv[e, q] * Z[col, q]
-            if st == 0 or st >= 5:
-                o = 0 if st == 0 else st - 4
-                for k in range(p):
-                    for q in range(R):
-                        YS[o, k, q] = 0.0
-                for e in range(yr.shape[0]):
-                    row, col = yr[e], yc[e]
-                    for q in range(R):
-                        YS[o, row, q] += yv[e, q] * Z[col, q]
-            # --- what the stage completes
-            if st == 3:
-                for k in range(n):
-                    for q in range(R):
-                        X[xn, k, q] = X[xi, k, q] + h / 6.0 * (
-                            KS[0, k, q] + 2.0 * KS[1, k, q] + 2.0 * KS[2, k, q] + KS[3, k, q]
-                        )
-            elif st == 4:
-                for k in range(n):
-                    for q in range(R):
-                        Fe[fi, k, q] = KS[4, k, q]
-                if g == 4 * iters:  # the step is final: divergence check per run
-                    for q in range(R):
-                        bad = False
-                        for k in range(n):
-                            if not (abs(X[xn, k, q]) <= bound):
-                                bad = True
-                        if bad:
-                            if live[q]:
-                                live[q] = False
-                                alive -= 1
-                                steps[q] = i
-                                diverged[q] = True
-                            for k in range(n):  # keep a stopped run finite (not used)
-                                X[xi, k, q] = 0.0
-                                X[xn, k, q] = 0.0
-                                Fs[fi, k, q] = 0.0
-                                Fe[fi, k, q] = 0.0
-                                KS[0, k, q] = 0.0
-                                KS[4, k, q] = 0.0
-                    if alive == 0:
-                        return
-        # Simpson on [t0, t0 + h] with the Hermite midpoint
-        for k in range(p):
-            for q in range(R):
-                a, b, c = YS[0, k, q], YS[1, k, q], YS[2, k, q]
-                if live[q]:
-                    sumsq[k, q] += h / 6.0 * (a * a + 4.0 * b * b + c * c)
-                    peak[k, q] = max(peak[k, q], abs(a), abs(b), abs(c))
-                if store:
-                    Y[i, k, q] = a
-                    Y[i + 1, k, q] = c
+    n, R = X.shape[1], X.shape[2]
+    N = t.size - 1
+    taus = np.ascontiguousarray(taus, dtype=float)
+    op = pattern(n, taus.size, ws.shape[1], sumsq.shape[0], laws, sr, sc, yr, yc, ur, uc)
+    vals = np.ascontiguousarray(np.concatenate([sv, yv, uv, c0, c1], axis=0), dtype=float)
+    phi = np.ascontiguousarray(np.broadcast_to(phi, (n, R)), dtype=float)
+    if not store and Y.shape[0] != 1:
+        raise ValueError("without store, Y holds one row: shape (1, p, R)")
+    delay = bool(np.min(taus) > 0.0)
+    w = tuple(np.ascontiguousarray(a, dtype=float) for a in (ws, wm, we))
+    args = (vals, taus, t, *w, phi, float(bound), X, Fs, Fe, Y, bool(store), sumsq, peak, steps)
+    cols = np.arange(R)
+    if PATH == "uncompiled":
+        _run_uncompiled(op, cols, *args)
+        cols = cols[:0]
+    elif PATH is None and not _codegen.is_cached(op, delay) and _codegen.loaded(op, delay) is None:
+        cost = R * N * vals.shape[0] * COST_PER_TERM
+        with _jobs_lock:  # the uncompiled work of this process so far, and this batch's
+            cheap = _spent[0] + cost <= _compile_budget()
+            _spent[0] += cost if cheap else 0.0
+        if cheap:  # sooner done uncompiled than compiled
+            _run_uncompiled(op, cols, *args)
+            cols = cols[:0]
+        else:  # compile in a background process; meanwhile run by run, uncompiled
+            job = _background_compile(op, delay, args)
+            while cols.size and job.poll() is None and not _codegen.is_cached(op, delay):
+                _run_uncompiled(op, cols[:1], *args)
+                cols = cols[1:]
+    if cols.size:
+        _run_compiled(op, delay, cols, *args)
+    diverged[:] = steps < N
+
+
+def _compile_budget() -> float:
+    from .integrate import COMPILE_BUDGET
+
+    return COMPILE_BUDGET
+
+
+def _run_compiled(op, delay, cols, vals, taus, t, ws, wm, we, phi, bound, X, Fs, Fe, Y, store,
+              sumsq, peak, steps):  # fmt: skip
+    """The generated batched kernel on the runs ``cols`` (all, or the rest after a fallback)."""
+    kernel = _codegen.compiled_kernel(op, batch=delay)
+    whole = cols.size == X.shape[2]
+    pick = (lambda a: a) if whole else (lambda a: np.ascontiguousarray(a[..., cols]))
+    sub = [pick(a) for a in (vals, phi, X, Fs, Fe, Y, sumsq, peak, steps)]
+    v, ph, Xs, Fss, Fes, Ys, s2, pk, st = sub
+    past = np.ascontiguousarray(np.stack([ph, ph]))
+    zf = np.zeros((1,) + ph.shape)
+    kernel(v, taus, t, ws, wm, we, past, zf, bound, Xs, Fss, Fes, Ys, s2, pk, st)
+    if not whole:
+        for full, part in zip((X, Fs, Fe, Y, sumsq, peak, steps), sub[2:], strict=True):
+            full[..., cols] = part
+
+
+def _run_uncompiled(op, cols, vals, taus, t, ws, wm, we, phi, bound, X, Fs, Fe, Y, store,
+                sumsq, peak, steps):  # fmt: skip
+    """Runs ``cols`` one by one through the uncompiled one-run kernel of the same pattern.
+
+    :func:`delaysusp.simulation._codegen.source` of the batch's union pattern
+    reads the values in the batch's order, so each run takes its column of
+    ``vals`` as it is; the same arithmetic as the batched kernel, run by run.
+    """
+    kernel = _codegen.python_kernel(op)
+    n, p, N = op.n, op.p, t.size - 1
+    tl, taul = t.tolist(), taus.tolist()
+    wl = [a.ravel().tolist() for a in (ws, wm, we)]
+    for q in cols:
+        Xl, Fsl, Fel = [0.0] * ((N + 1) * n), [0.0] * (N * n), [0.0] * (N * n)
+        Yl = [0.0] * ((N + 1) * p if store else p)
+        s2, pk = [0.0] * p, [0.0] * p
+        st, _ = kernel(
+            vals[:, q].tolist(), taul, tl, *wl, phi[:, q].tolist(), bound, Xl, Fsl, Fel, Yl,
+            store, s2, pk,
+        )  # fmt: skip
+        steps[q], sumsq[:, q], peak[:, q] = st, s2, pk
+        for full, flat, rows in ((X, Xl, N + 1), (Fs, Fsl, N), (Fe, Fel, N)):
+            nodes = np.arange(max(0, rows - full.shape[0]), rows)  # a ring keeps the last
+            full[nodes % full.shape[0], :, q] = np.array(flat).reshape(rows, n)[nodes]
+        if store:
+            Y[:, :, q] = np.array(Yl).reshape(N + 1, p)
+
+
+_jobs: dict = {}  # background compiles by module name
+_jobs_lock = threading.Lock()
+_spent = [0.0]  # estimated seconds of batches run uncompiled in this process
+
+
+def _background_compile(op, delay, args):
+    """A child process compiling the batched kernel of ``op`` into numba's cache (one per pattern).
+
+    Returns the ``subprocess.Popen``; it compiles with arguments of the batch's
+    types (one run, one step), so the cached specialisation is the one the batch calls.
+    """
+    name, path = _codegen.write_module(op, delay)
+    with _jobs_lock:
+        if name in _jobs:
+            return _jobs[name]
+        code = (
+            "import sys, numpy as np, importlib.util;"
+            f"spec = importlib.util.spec_from_file_location({name!r}, {str(path)!r});"
+            "m = importlib.util.module_from_spec(spec); sys.modules[spec.name] = m;"
+            "spec.loader.exec_module(m);"
+            f"n, p, m_, nv, K = {op.n}, {op.p}, {op.m}, {args[0].shape[0]}, {args[1].size};"
+            "z = np.zeros;"
+            "t = np.array([0.0, 1e-3]); w = z((1, m_));"
+            f"m.{_codegen._BATCH_FUNC}(z((nv, 1)), np.full(K, 1.0), t, w, w, w, z((2, n, 1)),"
+            " z((1, n, 1)), 1.0, z((2, n, 1)), z((1, n, 1)), z((1, n, 1)), z((1, p, 1)),"
+            " z((p, 1)), z((p, 1)), np.zeros(1, dtype=np.int64))"
+        )
+        root = str(Path(__file__).resolve().parents[2])
+        env = dict(os.environ)
+        env["PYTHONPATH"] = os.pathsep.join([root, *filter(None, [env.get("PYTHONPATH")])])
+        _jobs[name] = subprocess.Popen(
+            [sys.executable, "-c", code], env=env,
+            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+        )  # fmt: skip
+        return _jobs[name]
