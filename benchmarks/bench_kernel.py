@@ -8,7 +8,10 @@ speed bump, 5 s at the default step. Printed:
   source taken by ``git show``), alternating, medians of ``--rounds`` rounds,
   thread CPU time (the 2 cores are shared); and the uncompiled path's cost;
 * per-run time of a ``--batch`` run batch (``simulate_batch``, all cores),
-  and the batched kernel's floating-point rate against this machine's peaks
+  the batched kernel alone (one call of 128 runs, thread CPU time), the same
+  batch in a fresh process with empty caches (compiled first, and ``auto``:
+  uncompiled runs while a background process compiles), and the batched
+  kernel's floating-point rate against this machine's peaks
   (AMD EPYC 2.0 GHz, AVX2 + FMA: about 4 GFLOP/s scalar, 32 GFLOP/s SIMD per
   core), the flops per step counted from the operator's nonzeros;
 * a fresh process running ``simulate`` with numba's cache empty
@@ -173,11 +176,13 @@ def single_run(rounds: int) -> None:
 
 
 def batch(size: int) -> None:
-    from delaysusp.model.quarter_car import PAPER_TABLE2
+    from delaysusp.model.quarter_car import PAPER_TABLE2, quarter_car_matrices
     from delaysusp.model.roads import SpeedBump
+    from delaysusp.simulation import _operator
     from delaysusp.simulation.batch import simulate_batch
+    from delaysusp.simulation.integrate import integrate_batch
 
-    _, _, _, grid, op = _case()
+    _, _, taus, grid, op = _case()
     cars = [PAPER_TABLE2.with_adjustable_damping(c) for c in np.linspace(500, 1500, size)]
     simulate_batch(cars[:256], TAU, SpeedBump(), T)  # compile / cache load, not timed
     w0, c0 = time.perf_counter(), time.process_time()
@@ -189,13 +194,62 @@ def batch(size: int) -> None:
     print(
         f"  {size} runs of {T:g} s ({N} steps, dt {res.dt[0]:.3g} s) on {cores} cores: wall "
         f"{wall:.2f} s, CPU {cpu:.2f} s; per run {cpu / size * 1e3:.3f} ms CPU "
-        f"({wall / size * 1e3:.3f} ms wall)"
+        f"({wall / size * 1e3:.3f} ms wall); goal <= 5 s wall, aim 2 s"
     )
     rate = flops / cpu
     print(
         f"  {flops_per_step(op)} flops/step: {rate / 1e9:.2f} GFLOP/s per core "
         f"= {rate / PEAK_SCALAR:.0%} of scalar peak, {rate / PEAK_SIMD:.0%} of SIMD peak"
     )
+    # the kernel alone: one call of 128 runs (simulate_batch's chunk), thread CPU time
+    R = 128
+    mats = [quarter_car_matrices(c) for c in cars[:R]]
+    args = _operator.stack_linear(*(np.stack([m[a] for m in mats]) for a in range(6)))
+    phi = np.zeros((4, R))
+    times = []
+    for _ in range(5):
+        c0 = time.thread_time()
+        integrate_batch(None, taus, grid, phi, 1e3, states=False, stacked=(args, 3))
+        times.append((time.thread_time() - c0) / (R * N))
+    per = statistics.median(times)
+    rate = flops_per_step(op) / per
+    print(
+        f"  batched kernel alone ({R} runs per call): {per * 1e9:.1f} ns per run and step, "
+        f"{rate / 1e9:.2f} GFLOP/s = {rate / PEAK_SCALAR:.0%} of scalar peak, "
+        f"{rate / PEAK_SIMD:.0%} of SIMD peak (one core)"
+    )
+
+
+_COLD_BATCH = (
+    "import time; t0 = time.perf_counter(); import numpy as np;"
+    "from delaysusp.model.quarter_car import PAPER_TABLE2;"
+    "from delaysusp.model.roads import SpeedBump;"
+    "from delaysusp.simulation import _kernel;"
+    "from delaysusp.simulation.batch import simulate_batch;"
+    "_kernel.PATH = {path!r};"
+    "cars = [PAPER_TABLE2.with_adjustable_damping(c) for c in np.linspace(500, 1500, {size})];"
+    "simulate_batch(cars, {tau}, SpeedBump(), {T}); print(time.perf_counter() - t0)"
+)
+
+
+def cold_batch(size: int) -> None:
+    """A fresh process, numba's cache and the kernel folder empty: the first batch after install."""
+    for path, label in (("compiled", "compile first (forced)"), (None, "auto")):
+        code = _COLD_BATCH.format(path=path, size=size, tau=TAU, T=T)
+        with tempfile.TemporaryDirectory() as cache, tempfile.TemporaryDirectory() as kernels:
+            env = dict(
+                os.environ, PYTHONPATH=str(ROOT / "src"), NUMBA_CACHE_DIR=cache,
+                DELAYSUSP_KERNEL_DIR=kernels,
+            )  # fmt: skip
+            cold = []
+            for _ in range(2):
+                t0 = time.perf_counter()
+                subprocess.run([sys.executable, "-c", code], env=env, check=True)
+                cold.append(time.perf_counter() - t0)
+        print(
+            f"  {size} runs in a fresh process, {label}: cold cache {cold[0]:.2f} s, "
+            f"warm {cold[1]:.2f} s"
+        )
 
 
 _FIRST_RUN = (
@@ -267,6 +321,7 @@ def main() -> None:
     single_run(args.rounds)
     print("batch:")
     batch(args.batch)
+    cold_batch(args.batch)
     print("first run in a fresh process (medians):")
     first_run(max(1, args.rounds // 3))
     print("whole process:")

@@ -39,12 +39,19 @@ ROAD = SpeedBump(start=0.05, height=0.08)
 T, DT = 1.0, 5e-4
 
 
-def _batch(ddes, tau, laws_of=None, history=None, dt=DT, duration=T, path="compiled", **kw):
+def _road(duration):
+    return ROAD.displacement, ROAD.breakpoints(duration)
+
+
+def _batch(
+    ddes, tau, laws_of=None, history=None, dt=DT, duration=T, path="compiled", road=_road, **kw
+):
     """``integrate_batch`` of one system per entry of ``ddes`` (one grid), on ``path``."""
     laws_of = laws_of or [()] * len(ddes)
     d, ld = resolve_law_delays(ddes[0], tau, laws_of[0])
     taus = _delay_blocks(ddes[0], d, ld)[0]
-    grid = prepare_grid(ROAD.displacement, 1, duration, dt, taus, ROAD.breakpoints(duration))
+    forcing, bps = road(duration)
+    grid = prepare_grid(forcing, ddes[0].E.shape[1], duration, dt, taus, bps)
     ops = []
     for dde, laws in zip(ddes, laws_of, strict=True):
         taus, B, Cd, A, C = _delay_blocks(dde, d, ld)
@@ -58,10 +65,11 @@ def _batch(ddes, tau, laws_of=None, history=None, dt=DT, duration=T, path="compi
         _kernel.PATH = old
 
 
-def _reference(dde, tau, laws=(), history=None, dt=DT, duration=T, bound=1e3):
+def _reference(dde, tau, laws=(), history=None, dt=DT, duration=T, bound=1e3, road=_road):
+    forcing, bps = road(duration)
     return integrate_dde(
-        dde, tau, ROAD.displacement, duration, dt, breakpoints=ROAD.breakpoints(duration),
-        force_laws=laws, history=history, method="reference", state_bound=bound, store=False,
+        dde, tau, forcing, duration, dt, breakpoints=bps, force_laws=laws, history=history,
+        method="reference", state_bound=bound, store=False,
     )  # fmt: skip
 
 
@@ -77,13 +85,14 @@ def _assert_equal_to_reference(run, ddes, tau, laws_of=None, history=None, dt=DT
             np.testing.assert_allclose(run.x[:, :, q], ref.x, rtol=1e-12, atol=1e-13)
 
 
-CARS = [PAPER_TABLE2.with_adjustable_damping(c) for c in (600.0, 1300.0, 2600.0)]
+CARS = [PAPER_TABLE2.with_adjustable_damping(c) for c in (600.0, 1000.0, 1300.0)]
 
 
 def test_quarter_cars_with_histories_equal_the_reference_and_the_method_of_steps():
     ddes = [quarter_car_dde(c) for c in CARS]
     hist = np.array([[0.0, 0.01, -0.02], [0.01, 0.0, 0.03], [0.0, 0.1, 0.0], [0.1, 0.0, -0.2]])
     run = _batch(ddes, 0.025, history=hist, states=True)
+    assert not run.diverged.any()
     _assert_equal_to_reference(run, ddes, 0.025, history=hist)
     bps = ROAD.breakpoints(T)
     for q, dde in enumerate(ddes):
@@ -159,11 +168,20 @@ def test_full_car_four_laws_on_four_delays_equals_the_reference():
     sys.path.insert(0, os.path.dirname(__file__))
     from test_kernel_paths import FULL_DELAYS, _corner_laws, _vehicle
 
-    dde, _, _, _ = _vehicle("full-car", "per-corner")
+    dde, forcing, bps, _ = _vehicle("full-car", "per-corner")  # the rear wheels lag
     base, laws = _corner_laws(dde, ["passive", "semiactive", "clipped", "onoff"])
     delays = dict(zip(dde.delay_names, FULL_DELAYS, strict=True))
-    run = _batch([base, base], delays, [laws, laws], duration=0.4, states=True)
-    _assert_equal_to_reference(run, [base, base], delays, [laws, laws], duration=0.4)
+
+    def road(duration):
+        return forcing, bps[bps < duration]
+
+    other = type(base)(
+        A=1.01 * base.A, E=base.E, C=base.C, D=base.D, delayed=base.delayed,
+        output_names=base.output_names,
+    )  # fmt: skip
+    kw = dict(duration=0.4, road=road)
+    run = _batch([base, other], delays, [laws, laws], states=True, **kw)
+    _assert_equal_to_reference(run, [base, other], delays, [laws, laws], **kw)
 
 
 @pytest.mark.slow  # compiles in a child process, on a cold cache

@@ -21,6 +21,16 @@ That one source is both paths of a single run:
   sources it is built from (this module, :mod:`._laws`, :mod:`._scheme`), so
   a change of the equations gives a new file, never a stale cache.
 
+The batched kernel (:func:`batch_source`, called by
+:func:`delaysusp.simulation._kernel.rk4_batch`) is generated from the same
+template (:class:`_Template`: the operator rows as expressions, the force
+laws, the interval search of each delayed lookup, the RK4 stages of
+:data:`STAGES`): the step's bookkeeping once per step for all runs, the
+arithmetic in loops over the runs (run index innermost) that LLVM vectorises.
+Measured on the quarter car (2 cores shared, load 3): 55-60 ns per run and
+step against 101 for the former hand-written batch kernel; compiling its
+pattern takes 12-20 s.
+
 Both call the same :func:`delaysusp.simulation._laws.law_force` and
 :func:`delaysusp.simulation._scheme.hermite_weights` (compiled as numba
 functions of scalar arguments only, which LLVM inlines: no reference

@@ -2,8 +2,9 @@
 
 The batched kernel (:mod:`delaysusp.simulation._kernel`) keeps the run index
 innermost so that a batch vectorises; for one run that layout costs a loop of
-length 1 around every operation. One run instead takes the kernel generated
-for its operator's sparsity pattern (:mod:`delaysusp.simulation._codegen`):
+length 1 around every stage and a pass through memory between them. One run
+instead takes the kernel generated from the same template for its operator's
+sparsity pattern (:mod:`delaysusp.simulation._codegen`):
 every stage written out on local scalars, the operator's values read into
 locals once, compiled by numba and kept in numba's on-disk cache, so a pattern
 compiles once. The uncompiled path (:mod:`delaysusp.simulation._pypath`) runs
