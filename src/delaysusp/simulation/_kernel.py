@@ -159,7 +159,7 @@ def rk4_batch(
     if PATH == "uncompiled":
         _run_uncompiled(op, cols, *args)
         cols = cols[:0]
-    elif PATH is None and not _codegen.is_cached(op, delay) and _codegen.loaded(op, delay) is None:
+    elif PATH is None and _codegen.loaded(op, delay) is None and not _codegen.is_cached(op, delay):
         cost = R * N * vals.shape[0] * COST_PER_TERM
         with _jobs_lock:  # the uncompiled work of this process so far, and this batch's
             cheap = _spent[0] + cost <= _compile_budget()
@@ -169,7 +169,7 @@ def rk4_batch(
             cols = cols[:0]
         else:  # compile in a background process; meanwhile run by run, uncompiled
             job = _background_compile(op, delay, args)
-            while cols.size and job.poll() is None and not _codegen.is_cached(op, delay):
+            while cols.size and job.poll() is None:  # till the child has saved the cache
                 _run_uncompiled(op, cols[:1], *args)
                 cols = cols[1:]
     if cols.size:
