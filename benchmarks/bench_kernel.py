@@ -9,8 +9,7 @@ speed bump, 5 s at the default step. Printed:
   thread CPU time (the 2 cores are shared); and the uncompiled path's cost;
 * per-run time of a ``--batch`` run batch (``simulate_batch``, all cores),
   the batched kernel alone (one call of 128 runs, thread CPU time), the same
-  batch in a fresh process with empty caches (compiled first, and ``auto``:
-  uncompiled runs while a background process compiles), and the batched
+  batch in a fresh process with empty caches (the compile included) and warm, and the batched
   kernel's floating-point rate against this machine's peaks
   (AMD EPYC 2.0 GHz, AVX2 + FMA: about 4 GFLOP/s scalar, 32 GFLOP/s SIMD per
   core), the flops per step counted from the operator's nonzeros;
@@ -234,7 +233,7 @@ _COLD_BATCH = (
 
 def cold_batch(size: int) -> None:
     """A fresh process, numba's cache and the kernel folder empty: the first batch after install."""
-    for path, label in (("compiled", "compile first (forced)"), (None, "auto")):
+    for path, label in ((None, "auto"),):
         code = _COLD_BATCH.format(path=path, size=size, tau=TAU, T=T)
         with tempfile.TemporaryDirectory() as cache, tempfile.TemporaryDirectory() as kernels:
             env = dict(

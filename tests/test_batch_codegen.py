@@ -15,7 +15,6 @@ pattern) must give the very numbers of the compiled kernel.
 from __future__ import annotations
 
 import os
-import subprocess
 import sys
 
 import numpy as np
@@ -132,12 +131,11 @@ def test_a_small_cold_batch_runs_uncompiled(monkeypatch, tmp_path):
     monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path / "n"))
     monkeypatch.setattr(_kernel, "_spent", [0.0])
     monkeypatch.setattr(_codegen, "_compiled", {})  # nothing loaded in this process either
-    monkeypatch.setattr(_kernel, "_jobs", {})
     called = []
     monkeypatch.setattr(_kernel, "_run_compiled", lambda *a: called.append(1))
     ddes = [quarter_car_dde(c) for c in CARS]
     run = _batch(ddes, 0.025, path=None, duration=0.2)
-    assert not called and not _kernel._jobs and not any(tmp_path.glob("n/*"))
+    assert not called and not any(tmp_path.glob("n/*"))
     _assert_equal_to_reference(run, ddes, 0.025, duration=0.2)
 
 
@@ -182,32 +180,3 @@ def test_full_car_four_laws_on_four_delays_equals_the_reference():
     kw = dict(duration=0.4, road=road)
     run = _batch([base, other], delays, [laws, laws], states=True, **kw)
     _assert_equal_to_reference(run, [base, other], delays, [laws, laws], **kw)
-
-
-@pytest.mark.slow  # compiles in a child process, on a cold cache
-def test_a_large_cold_batch_compiles_in_the_background(tmp_path):
-    """Cold cache and a batch worth the compile: a child compiles, the runs go on meanwhile."""
-    code = (
-        "import numpy as np; from delaysusp.model.quarter_car import PAPER_TABLE2;"
-        "from delaysusp.model.roads import SpeedBump;"
-        "from delaysusp.simulation import _kernel;"
-        "from delaysusp.simulation.batch import simulate_batch;"
-        "from delaysusp.simulation.simulate import simulate;"
-        "cars = [PAPER_TABLE2.with_adjustable_damping(c) for c in np.linspace(500, 1500, 512)];"
-        "b = simulate_batch(cars, 0.025, SpeedBump(), 5.0, workers=1);"
-        "r = simulate(cars[-1], 0.025, SpeedBump(), 5.0, output_series=False, method='python');"
-        "print(len(_kernel._jobs), _kernel._jobs and next(iter(_kernel._jobs.values())).wait(),"
-        " max(abs(b.rms[k][-1] / r.rms[k] - 1) for k in r.rms))"
-    )
-    env = dict(
-        os.environ,
-        DELAYSUSP_KERNEL_DIR=str(tmp_path / "k"),
-        NUMBA_CACHE_DIR=str(tmp_path / "n"),
-        PYTHONPATH=os.pathsep.join([str(_codegen.Path(_codegen.__file__).parents[2])]),
-    )
-    out = subprocess.run(
-        [sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True
-    ).stdout.split()
-    assert out[:2] == ["1", "0"]  # one background compile, and it succeeded
-    assert float(out[2]) < 1e-12
-    assert any((tmp_path / "n").rglob("b1_*.nbi"))

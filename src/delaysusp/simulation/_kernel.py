@@ -63,11 +63,7 @@ nothing in the loop changes.
 
 from __future__ import annotations
 
-import os
-import subprocess
-import sys
 import threading
-from pathlib import Path
 
 import numpy as np
 
@@ -77,10 +73,16 @@ from ._pypath import COST_PER_TERM
 
 __all__ = ["rk4_batch", "pattern", "PATH"]
 
-#: ``None``: the compiled kernel when numba's cache holds it; else, while compiling it would
-#: cost more than running uncompiled, each run through the uncompiled one-run kernel, and
-#: for a larger batch the same while a background process compiles it (see
-#: :func:`rk4_batch`). ``"compiled"`` or ``"uncompiled"`` force a path (tests, benchmarks).
+#: ``None``: the compiled kernel when numba's cache holds it (or this process loaded it);
+#: else, while the batches of this process so far would cost less uncompiled than the
+#: compile (``integrate.COMPILE_BUDGET``), each run through the uncompiled one-run kernel
+#: of the same source, and the compile after that. ``"compiled"`` or ``"uncompiled"`` force
+#: a path (tests, benchmarks).
+#:
+#: Why no background compile: tried (a child process compiling while the runs went on
+#: uncompiled), a cold 10,000-run batch took 44-66 s against 18-26 s compiling first,
+#: alternating, load 4-5 on the 2 cores: the uncompiled runs did 2-3 % of the work and
+#: took the core the compile needed.
 PATH: str | None = None
 
 
@@ -139,7 +141,9 @@ def rk4_batch(
     Notes
     -----
     The kernel of the batch's union pattern is compiled once per pattern
-    and kept in numba's cache (:func:`delaysusp.simulation._codegen.compiled_kernel`).
+    and kept in numba's cache (:func:`delaysusp.simulation._codegen.compiled_kernel`);
+    while it is not cached and the work is smaller than the compile, the runs
+    go one by one through the uncompiled one-run kernel (:data:`PATH`).
     A run that diverges stops counting (its indices are those of the steps
     before) and goes on from zero so that it stays finite while the others
     go on; the kernel returns when every run has stopped.
@@ -155,25 +159,16 @@ def rk4_batch(
     delay = bool(np.min(taus) > 0.0)
     w = tuple(np.ascontiguousarray(a, dtype=float) for a in (ws, wm, we))
     args = (vals, taus, t, *w, phi, float(bound), X, Fs, Fe, Y, bool(store), sumsq, peak, steps)
-    cols = np.arange(R)
-    if PATH == "uncompiled":
-        _run_uncompiled(op, cols, *args)
-        cols = cols[:0]
-    elif PATH is None and _codegen.loaded(op, delay) is None and not _codegen.is_cached(op, delay):
+    uncompiled = PATH == "uncompiled"
+    if PATH is None and _codegen.loaded(op, delay) is None and not _codegen.is_cached(op, delay):
         cost = R * N * vals.shape[0] * COST_PER_TERM
-        with _jobs_lock:  # the uncompiled work of this process so far, and this batch's
-            cheap = _spent[0] + cost <= _compile_budget()
-            _spent[0] += cost if cheap else 0.0
-        if cheap:  # sooner done uncompiled than compiled
-            _run_uncompiled(op, cols, *args)
-            cols = cols[:0]
-        else:  # compile in a background process; meanwhile run by run, uncompiled
-            job = _background_compile(op, delay, args)
-            while cols.size and job.poll() is None:  # till the child has saved the cache
-                _run_uncompiled(op, cols[:1], *args)
-                cols = cols[1:]
-    if cols.size:
-        _run_compiled(op, delay, cols, *args)
+        with _lock:  # the uncompiled work of this process so far, and this batch's
+            uncompiled = _spent[0] + cost <= _compile_budget()  # sooner done than compiled
+            _spent[0] += cost if uncompiled else 0.0
+    if uncompiled:
+        _run_uncompiled(op, *args)
+    else:
+        _run_compiled(op, delay, *args)
     diverged[:] = steps < N
 
 
@@ -183,25 +178,18 @@ def _compile_budget() -> float:
     return COMPILE_BUDGET
 
 
-def _run_compiled(op, delay, cols, vals, taus, t, ws, wm, we, phi, bound, X, Fs, Fe, Y, store,
-              sumsq, peak, steps):  # fmt: skip
-    """The generated batched kernel on the runs ``cols`` (all, or the rest after a fallback)."""
+def _run_compiled(op, delay, vals, taus, t, ws, wm, we, phi, bound, X, Fs, Fe, Y, store,
+                  sumsq, peak, steps):  # fmt: skip
+    """The generated batched kernel of the pattern (compiled once, then from numba's cache)."""
+    past = np.ascontiguousarray(np.stack([phi, phi]))  # the constant past as one interval
+    zf = np.zeros((1,) + phi.shape)
     kernel = _codegen.compiled_kernel(op, batch=delay)
-    whole = cols.size == X.shape[2]
-    pick = (lambda a: a) if whole else (lambda a: np.ascontiguousarray(a[..., cols]))
-    sub = [pick(a) for a in (vals, phi, X, Fs, Fe, Y, sumsq, peak, steps)]
-    v, ph, Xs, Fss, Fes, Ys, s2, pk, st = sub
-    past = np.ascontiguousarray(np.stack([ph, ph]))
-    zf = np.zeros((1,) + ph.shape)
-    kernel(v, taus, t, ws, wm, we, past, zf, bound, Xs, Fss, Fes, Ys, s2, pk, st)
-    if not whole:
-        for full, part in zip((X, Fs, Fe, Y, sumsq, peak, steps), sub[2:], strict=True):
-            full[..., cols] = part
+    kernel(vals, taus, t, ws, wm, we, past, zf, bound, X, Fs, Fe, Y, sumsq, peak, steps)
 
 
-def _run_uncompiled(op, cols, vals, taus, t, ws, wm, we, phi, bound, X, Fs, Fe, Y, store,
+def _run_uncompiled(op, vals, taus, t, ws, wm, we, phi, bound, X, Fs, Fe, Y, store,
                 sumsq, peak, steps):  # fmt: skip
-    """Runs ``cols`` one by one through the uncompiled one-run kernel of the same pattern.
+    """The runs one by one through the uncompiled one-run kernel of the same pattern.
 
     :func:`delaysusp.simulation._codegen.source` of the batch's union pattern
     reads the values in the batch's order, so each run takes its column of
@@ -211,7 +199,7 @@ def _run_uncompiled(op, cols, vals, taus, t, ws, wm, we, phi, bound, X, Fs, Fe, 
     n, p, N = op.n, op.p, t.size - 1
     tl, taul = t.tolist(), taus.tolist()
     wl = [a.ravel().tolist() for a in (ws, wm, we)]
-    for q in cols:
+    for q in range(vals.shape[1]):
         Xl, Fsl, Fel = [0.0] * ((N + 1) * n), [0.0] * (N * n), [0.0] * (N * n)
         Yl = [0.0] * ((N + 1) * p if store else p)
         s2, pk = [0.0] * p, [0.0] * p
@@ -227,38 +215,5 @@ def _run_uncompiled(op, cols, vals, taus, t, ws, wm, we, phi, bound, X, Fs, Fe, 
             Y[:, :, q] = np.array(Yl).reshape(N + 1, p)
 
 
-_jobs: dict = {}  # background compiles by module name
-_jobs_lock = threading.Lock()
+_lock = threading.Lock()
 _spent = [0.0]  # estimated seconds of batches run uncompiled in this process
-
-
-def _background_compile(op, delay, args):
-    """A child process compiling the batched kernel of ``op`` into numba's cache (one per pattern).
-
-    Returns the ``subprocess.Popen``; it compiles with arguments of the batch's
-    types (one run, one step), so the cached specialisation is the one the batch calls.
-    """
-    name, path = _codegen.write_module(op, delay)
-    with _jobs_lock:
-        if name in _jobs:
-            return _jobs[name]
-        code = (
-            "import sys, numpy as np, importlib.util;"
-            f"spec = importlib.util.spec_from_file_location({name!r}, {str(path)!r});"
-            "m = importlib.util.module_from_spec(spec); sys.modules[spec.name] = m;"
-            "spec.loader.exec_module(m);"
-            f"n, p, m_, nv, K = {op.n}, {op.p}, {op.m}, {args[0].shape[0]}, {args[1].size};"
-            "z = np.zeros;"
-            "t = np.array([0.0, 1e-3]); w = z((1, m_));"
-            f"m.{_codegen._BATCH_FUNC}(z((nv, 1)), np.full(K, 1.0), t, w, w, w, z((2, n, 1)),"
-            " z((1, n, 1)), 1.0, z((2, n, 1)), z((1, n, 1)), z((1, n, 1)), z((1, p, 1)),"
-            " z((p, 1)), z((p, 1)), np.zeros(1, dtype=np.int64))"
-        )
-        root = str(Path(__file__).resolve().parents[2])
-        env = dict(os.environ)
-        env["PYTHONPATH"] = os.pathsep.join([root, *filter(None, [env.get("PYTHONPATH")])])
-        _jobs[name] = subprocess.Popen(
-            [sys.executable, "-c", code], env=env,
-            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-        )  # fmt: skip
-        return _jobs[name]
