@@ -8,7 +8,7 @@ speed bump, 5 s at the default step. Printed:
   source taken by ``git show``), alternating, medians of ``--rounds`` rounds,
   thread CPU time (the 2 cores are shared); and the uncompiled path's cost;
 * per-run time of a ``--batch`` run batch (``simulate_batch``, all cores),
-  the batched kernel alone (one call of 128 runs, thread CPU time), the same
+  the batched kernel alone (one call of 512 runs, thread CPU time), the same
   batch in a fresh process with empty caches (the compile included) and warm, and the batched
   kernel's floating-point rate against this machine's peaks
   (AMD EPYC 2.0 GHz, AVX2 + FMA: about 4 GFLOP/s scalar, 32 GFLOP/s SIMD per
@@ -200,8 +200,8 @@ def batch(size: int) -> None:
         f"  {flops_per_step(op)} flops/step: {rate / 1e9:.2f} GFLOP/s per core "
         f"= {rate / PEAK_SCALAR:.0%} of scalar peak, {rate / PEAK_SIMD:.0%} of SIMD peak"
     )
-    # the kernel alone: one call of 128 runs (simulate_batch's chunk), thread CPU time
-    R = 128
+    # the kernel alone: one call of 512 runs (simulate_batch's chunk), thread CPU time
+    R = 512
     mats = [quarter_car_matrices(c) for c in cars[:R]]
     args = _operator.stack_linear(*(np.stack([m[a] for m in mats]) for a in range(6)))
     phi = np.zeros((4, R))

@@ -106,7 +106,7 @@ def simulate_batch(
     output_series: bool = False,
     state_bound: float = DEFAULT_STATE_BOUND,
     workers: int | None = None,
-    chunk: int = 128,
+    chunk: int = 512,
     progress: ProgressCallback | None = None,
 ) -> BatchResult:
     """Many simulations over one road, spread over all CPU cores.
@@ -136,6 +136,8 @@ def simulate_batch(
         Threads (default: ``os.cpu_count()``).
     chunk : int
         Cases per task: runs advanced together by one kernel call (same delay).
+        10,000 quarter cars, 2 cores, load 1: 2.2-2.3 s wall with 512 or 1024,
+        2.5-2.8 s with 128, 3.1-3.4 s with 64.
     progress : callable, optional
         ``progress(done, total)`` after each chunk of cases.
 
