@@ -91,3 +91,18 @@ def test_a_long_cold_run_still_compiles_in_the_foreground(empty_caches, monkeypa
     nnz = sum(int(np.count_nonzero(M)) for M in (op.state, op.output, op.law_rows))
     N = int(2 * integrate.COMPILE_BUDGET / (COST_PER_TERM * nnz))
     assert integrate._choose_path(N, op, [0.01]) == "compiled"
+
+
+def test_block_path_work_starts_no_compile_below_the_compile_budget(empty_caches):
+    """Linear runs (block path): a second of work starts nothing (it would slow a cold
+    ``reproduce`` by 2.3 s, measured); past the compile budget the compile starts."""
+    from delaysusp.simulation._blockpath import cost
+
+    op = _tiny_op()
+    per_step = cost(op, 1)
+    N = int(1.0 / per_step)
+    assert integrate._choose_path(N, op, [0.01], True) == "blocks"
+    assert not _background.job_path(op).exists()
+    N = int(2.5 * integrate.COMPILE_BUDGET / per_step)
+    assert integrate._choose_path(N, op, [0.01], True) == "blocks"  # never a foreground compile
+    assert _background.job_path(op).exists() or _codegen.is_cached(op)

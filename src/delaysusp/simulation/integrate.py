@@ -267,7 +267,9 @@ def _choose_path(N: int, op: _operator.Operator, taus=(), blocks: bool = False) 
 
     While the cache holds no kernel for the pattern (first run after
     installation, a new system, a fresh ``NUMBA_CACHE_DIR``), passing the
-    budget starts the compile in a background process
+    budget (:data:`COMPILE_BUDGET` of block-path work: measured, a background compile
+    during the 7 s of a cold ``reproduce`` cost it 2.3 s) starts the compile in a
+    background process
     (:mod:`delaysusp.simulation._background`) and the runs stay uncompiled until
     it is cached. Only a run without the block path that alone would cost
     ``"python"`` more than :data:`COMPILE_BUDGET` (what compiling costs)
@@ -293,7 +295,9 @@ def _choose_path(N: int, op: _operator.Operator, taus=(), blocks: bool = False) 
             return "compiled"
     elif not blocks and cost > COMPILE_BUDGET:
         return "compiled"
-    elif _python_spent[0] + cost > PYTHON_BUDGET:
+    elif _python_spent[0] + cost > (COMPILE_BUDGET if blocks else PYTHON_BUDGET):
+        # the block path is within ~10x of the kernel: a compile (15-100 s of a core,
+        # competing with the runs) pays only after seconds of such work
         from ._background import compile_in_background
 
         compile_in_background(op, taus)
