@@ -34,7 +34,7 @@ def test_estimate_bounds_the_measured_peak(monkeypatch, method):
 
     def spy(dde, nodes, duration, output_series):
         seen["bytes"] = 8 * nodes * (
-            4 * dde.order + dde.C.shape[0] + 3 * dde.E.shape[1] + 7
+            4 * dde.order + dde.C.shape[0] + 3 * dde.E.shape[1] + 9
             + (2 * (dde.order + dde.C.shape[0]) + dde.E.shape[1] + 2)
         )  # fmt: skip
         return real(dde, nodes, duration, output_series)

@@ -8,7 +8,6 @@ import math
 
 from .._util.progress import track
 from ..model.outputs import SIGNALS
-from ..simulation.nonlinear import simulate_damper
 from ..simulation.simulate import SimulationResult, simulate
 from .common import CliError, print_json, with_flags, write_figure, write_text
 from .damper_options import (
@@ -201,6 +200,8 @@ def run(args: argparse.Namespace) -> int:
                         output_series=keep, state_bound=args.state_bound,
                     )  # fmt: skip
                 else:
+                    from ..simulation.nonlinear import simulate_damper  # only with a damper model
+
                     run = simulate_damper(
                         car, damper, tau, road, args.duration, dt, delay_on=args.delay_on,
                         output_series=keep, state_bound=args.state_bound,

@@ -98,27 +98,26 @@ MIN_BLOCK = 8
 def _lookups(t, th, taus, lo, hi, rows):
     """Hermite lookups of steps ``lo .. hi-1`` at their start, midpoint and end, for every delay.
 
-    Returns ``index`` (3, K, 4, L) into the stacked history ``[X; Fs; Fe]`` (of
-    ``rows`` rows each), ``weight`` (3, K, 4, L) and ``past`` (3, K, L), true
-    where the time lies in the constant history ``t <= t_0``.
+    Returns ``index`` (3, K, 4, L) into the stacked history ``[X; Fs; Fe; phi]``
+    (``rows`` rows each, then the constant past ``phi``) and ``weight`` (3, K, 4,
+    L): ``x(sd) = sum_i weight_i history[index_i]``; a time in the constant past
+    ``sd <= t_0`` reads the ``phi`` row with weight 1.
     """
     queries = (t[lo:hi], th[lo:hi], t[lo + 1 : hi + 1])
     L, K = hi - lo, len(taus)
     index = np.zeros((3, K, 4, L), dtype=np.int64)
     weight = np.zeros((3, K, 4, L))
-    past = np.zeros((3, K, L), dtype=bool)
     for q, times in enumerate(queries):
         for k, tau in enumerate(taus):
             sd = times - tau
             hist = sd <= t[0]
             j = np.where(hist, 0, np.searchsorted(t, sd, side="left") - 1)
             hj = t[j + 1] - t[j]
-            w = hermite_weights((sd - t[j]) / hj, hj)
+            w = np.array(hermite_weights((sd - t[j]) / hj, hj))
             # x(sd) = w00 X_j + w10 Fs_j + w01 X_{j+1} + w11 Fe_j
-            index[q, k] = (j, rows + j, j + 1, 2 * rows + j)
-            weight[q, k] = np.where(hist, 0.0, np.array(w))
-            past[q, k] = hist
-    return index, weight, past
+            index[q, k] = np.where(hist, 3 * rows, (j, rows + j, j + 1, 2 * rows + j))
+            weight[q, k] = np.where(hist, np.array([1.0, 0.0, 0.0, 0.0])[:, None], w)
+    return index, weight
 
 
 #: Measured cost of this path per step and state [s] (about 8 us a step for the
@@ -180,20 +179,26 @@ def integrate_blocks(op: Operator, taus, grid, phi, bound: float, store: bool):
     r_maps, s_maps = _step_maps(a, class_h)  # (classes, n, n), (classes, 3, n, n)
     cuts = np.union1d(np.flatnonzero(np.diff(cls)) + 1, np.arange(_CHUNK, N, _CHUNK))
     block_cache: dict[tuple[int, int], tuple[np.ndarray, np.ndarray]] = {}
+    starts = np.arange(N)
+    reach = np.searchsorted(need, starts, side="right")  # first step needing a row past i0
+    next_cut = np.append(cuts, N)[np.searchsorted(cuts, starts, side="right")]
+    del starts
 
     rows = N + 1
-    hist = np.zeros((3 * rows, n))  # [X; Fs; Fe], one lookup table for the Hermite gathers
-    X, Fs, Fe = hist[:rows], hist[rows : 2 * rows], hist[2 * rows :]
-    X[0] = phi
-    phi_b = phi @ b.transpose(0, 2, 1)  # (K, n): B_k phi, the history's term
-    phi_c = phi @ cd.transpose(0, 2, 1)  # (K, p)
+    hist = np.zeros((3 * rows + 1, n))  # [X; Fs; Fe; phi]: one table for the Hermite gathers
+    X, Fs, Fe = hist[:rows], hist[rows : 2 * rows], hist[2 * rows : 3 * rows]
+    X[0] = hist[-1] = phi
+    b_t, cd_t = b.transpose(0, 2, 1), cd.transpose(0, 2, 1)  # (K, n, n), (K, n, p)
+    # S_1, S_2, S_4 side by side: g = [u1 u2 u4] @ s_stack (one product per block)
+    s_stack = s_maps.transpose(0, 1, 3, 2).reshape(s_maps.shape[0], 3 * n, n)
 
-    def delayed(index, weight, past, into):
-        """``sum_k M_k x_k(sd)`` (3, L, r) for the stacked delay matrices ``into`` (K, r, n)."""
-        vals = np.einsum("qkil,qkiln->qkln", weight, hist[index])
-        out = np.einsum("qkln,krn->qlr", vals, into)
-        const = phi_b if into is b else phi_c
-        return out + np.einsum("qkl,kr->qlr", past, const)
+    def delayed(index, weight, into):
+        """``sum_k M_k x_k(sd)`` (3, L, r) for the transposed delay matrices ``into`` (K, n, r)."""
+        vals = np.sum(weight[..., None] * hist[index], axis=2)  # (3, K, L, n)
+        out = vals[:, 0] @ into[0]
+        for k in range(1, K):
+            out += vals[:, k] @ into[k]
+        return out
 
     chunk = None
     i0 = 0
@@ -201,17 +206,14 @@ def integrate_blocks(op: Operator, taus, grid, phi, bound: float, store: bool):
     while i0 < N:
         if chunk is None or i0 >= chunk[1]:
             hi = min(N, i0 + _CHUNK)
-            index, weight, past = _lookups(t, th, taus, i0, hi, rows)
+            index, weight = _lookups(t, th, taus, i0, hi, rows)
             known = np.stack([w[i0:hi] @ e.T for w in w3])  # (3, L, n): E w at the stage times
-            chunk = (i0, hi, index, weight, past, known)
-        c0, c1, index, weight, past, known = chunk
-        at = int(np.searchsorted(cuts, i0, side="right"))
-        nxt = int(cuts[at]) if at < cuts.size else N
-        i1 = min(int(np.searchsorted(need, i0, side="right")), i0 + longest, nxt, c1)
+            chunk = (i0, hi, index, weight, known)
+        c0, c1, index, weight, known = chunk
+        i1 = min(int(reach[i0]), i0 + longest, int(next_cut[i0]), c1)
         lo, hi = i0 - c0, i1 - c0
-        u = known[:, lo:hi] + delayed(
-            index[..., lo:hi], weight[..., lo:hi], past[..., lo:hi], b
-        )  # (3, L, n): u1, u2, u4 of each step
+        u = known[:, lo:hi] + delayed(index[..., lo:hi], weight[..., lo:hi], b_t)
+        # u: (3, L, n), the u1, u2, u4 of each step
         q = int(cls[i0])
         mlen = i1 - i0
         if (q, mlen) in block_cache:
@@ -220,13 +222,13 @@ def integrate_blocks(op: Operator, taus, grid, phi, bound: float, store: bool):
             pw, toeplitz = _block_maps(r_maps[q], mlen)
             if mlen == longest or not block_cache:  # keep the common blocks' maps only
                 block_cache[(q, mlen)] = pw, toeplitz
-        g = np.einsum("qlm,qnm->ln", u, s_maps[q])
+        g = u.transpose(1, 0, 2).reshape(mlen, 3 * n) @ s_stack[q]
         xs = (pw @ X[i0] + toeplitz @ g.ravel()).reshape(mlen, n)
         X[i0 + 1 : i1 + 1] = xs
         Fs[i0:i1] = X[i0:i1] @ a.T + u[0]
         Fe[i0:i1] = xs @ a.T + u[2]
-        bad = ~np.all(np.abs(xs) <= bound, axis=1)
-        if bad.any():
+        if not np.abs(xs).max() <= bound:  # also true for a NaN
+            bad = ~np.all(np.abs(xs) <= bound, axis=1)
             steps, diverged = i0 + int(np.argmax(bad)), True
             break
         i0 = i1
@@ -237,8 +239,8 @@ def integrate_blocks(op: Operator, taus, grid, phi, bound: float, store: bool):
     peak = np.zeros(p)
     for lo in range(0, steps, _CHUNK):
         hi = min(steps, lo + _CHUNK)
-        index, weight, past = _lookups(t, th, taus, lo, hi, rows)
-        yd = delayed(index, weight, past, cd) + np.stack([w[lo:hi] @ d.T for w in w3])
+        index, weight = _lookups(t, th, taus, lo, hi, rows)
+        yd = delayed(index, weight, cd_t) + np.stack([w[lo:hi] @ d.T for w in w3])
         h = hs[lo:hi, None]
         xm = 0.5 * (X[lo:hi] + X[lo + 1 : hi + 1]) + 0.125 * h * (Fs[lo:hi] - Fe[lo:hi])
         ys = X[lo:hi] @ c.T + yd[0]
@@ -249,4 +251,4 @@ def integrate_blocks(op: Operator, taus, grid, phi, bound: float, store: bool):
         if store:
             Y[lo:hi] = ys
             Y[hi] = ye[-1]
-    return np.array(X), Y, sumsq, peak, steps, diverged
+    return X.copy(), Y, sumsq, peak, steps, diverged

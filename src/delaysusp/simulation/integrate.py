@@ -434,7 +434,7 @@ def integrate_dde(
     N = t.size - 1
     # estimate before allocating: X, Fs, Fe (n each) and the block path's copy of X (n),
     # Y (p, when stored), w samples (3 m), the node grid and step indices
-    need = 8 * (N + 1) * (4 * n + (p if store else 0) + 3 * m + 7)
+    need = 8 * (N + 1) * (4 * n + (p if store else 0) + 3 * m + 9)
     if need > MAX_RUN_BYTES:
         raise ValueError(
             f"this run needs about {need / 1e9:.2g} GB ({N} steps of a {n}-state system); "

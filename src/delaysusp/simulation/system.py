@@ -267,7 +267,7 @@ def _check_size(dde: LinearDDE, nodes: int, duration: float, output_series: bool
     twice, the inputs, the time and the road once).
     """
     n, m, p = dde.order, dde.E.shape[1], dde.C.shape[0]
-    per_node = 4 * n + p + 3 * m + 7 + ((2 * (n + p) + m + 2) if output_series else 0)
+    per_node = 4 * n + p + 3 * m + 9 + ((2 * (n + p) + m + 2) if output_series else 0)
     need = 8 * nodes * per_node
     if need > MAX_RUN_BYTES:
         longest = duration * MAX_RUN_BYTES / need
