@@ -121,11 +121,15 @@ def format_summary(results: list[SimulationResult]) -> str:
 
 def _linearly_stable(result: SimulationResult, car=None) -> bool:
     """Exact verdict of the stability analysis for the run's car (or ``car``) and delay."""
-    from ..analysis.stability import quarter_car_stability
+    from ..analysis.quasipoly import quasi_polynomial_from_dde
+    from ..analysis.stability import analyze_delay_stability
+    from ..model.quarter_car import quarter_car_dde
 
     tau = result.tau
     car = result.car if car is None else car
-    return quarter_car_stability(car, max(tau, 1e-6)).is_stable_at(tau)
+    # the crossings alone decide it (the delay-independent gain interval is not needed)
+    qp = quasi_polynomial_from_dde(quarter_car_dde(car))
+    return analyze_delay_stability(qp, max(tau, 1e-6)).is_stable_at(tau)
 
 
 def _step(car, damper, args, tau, road) -> float:
