@@ -22,6 +22,8 @@ from delaysusp.simulation._mos import method_of_steps
 from delaysusp.simulation.integrate import _delay_blocks, integrate_dde, prepare_grid
 from delaysusp.simulation.simulate import simulate
 
+from .test_kernel_paths import _system14
+
 CAR = PAPER_TABLE2.with_adjustable_damping(1300.0)
 ROAD = SpeedBump(start=0.05, height=0.08)
 T, DT = 1.0, 5e-4
@@ -97,18 +99,7 @@ def test_two_delays_and_fourteen_states_two_inputs():
     mos = method_of_steps(split, (0.015, 0.025), ROAD.displacement, T, breakpoints=bps)
     np.testing.assert_allclose(runs["blocks"].rms, mos.rms, rtol=1e-6)
 
-    rng = np.random.default_rng(14)
-    A = np.zeros((14, 14))
-    B = np.zeros((14, 14))
-    for k in range(7):
-        w = 2 * np.pi * (1.0 + 1.5 * k)
-        A[2 * k, 2 * k + 1] = 1.0
-        A[2 * k + 1, 2 * k] = -(w**2)
-        A[2 * k + 1, 2 * k + 1] = -0.4 * w
-        B[2 * k + 1, (2 * k + 3) % 14] = 0.2 * w * rng.uniform(-1, 1)
-    E = np.zeros((14, 2))
-    E[1, 0] = E[13, 1] = 100.0
-    big = LinearDDE(A=A, B=B, E=E, C=np.eye(14)[[0, 6, 13]], D=np.zeros((3, 2)))
+    big = _system14()  # the 14-state system of test_kernel_paths
 
     def forcing(t):
         return np.column_stack([ROAD.displacement(t), ROAD.displacement(t - 0.125)])

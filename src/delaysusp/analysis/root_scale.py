@@ -22,6 +22,7 @@ from .quasipoly import QuasiPolynomial
 
 __all__ = [
     "dde_from_quasi_polynomial",
+    "cauchy_radius",
     "rhp_radius",
     "effective_delays",
     "initial_nodes",
@@ -58,6 +59,23 @@ def dde_from_quasi_polynomial(qp: QuasiPolynomial) -> LinearDDE:
     )
 
 
+def cauchy_radius(qp) -> float:
+    """Radius [1/s] beyond which ``|Q(s)| < |P(s)|`` for the quasi-polynomial ``qp``.
+
+    The positive root of ``|p_n| r^n - sum_{k<n} (|p_k| + |q_k|) r^k`` (a
+    Cauchy-type bound): no root of ``P + Q e^{-s tau}`` with ``Re s >= 0`` lies
+    beyond it, for any delay.
+    """
+    p = np.abs(qp.p)
+    q = np.zeros_like(p)
+    q[: len(qp.q)] = np.abs(qp.q)
+    c = -(p + q)
+    c[-1] = p[-1]
+    roots = np.roots(c[::-1])
+    real = roots[np.abs(roots.imag) <= 1e-9 * np.maximum(np.abs(roots), 1.0)].real
+    return float(max(real.max(initial=0.0), 0.0)) * (1.0 + 1e-9)
+
+
 def rhp_radius(dde: LinearDDE) -> float:
     """Radius [1/s] of a disc holding every characteristic root with ``Re s >= 0``, any tau.
 
@@ -70,15 +88,7 @@ def rhp_radius(dde: LinearDDE) -> float:
     if dde.is_single_delay and dde.delayed_rank() <= 1:
         from .quasipoly import quasi_polynomial_from_dde
 
-        qp = quasi_polynomial_from_dde(dde)
-        p = np.abs(qp.p)
-        q = np.zeros_like(p)
-        q[: len(qp.q)] = np.abs(qp.q)
-        c = -(p + q)
-        c[-1] = p[-1]
-        roots = np.roots(c[::-1])
-        real = roots[np.abs(roots.imag) <= 1e-9 * np.maximum(np.abs(roots), 1.0)].real
-        return float(max(real.max(initial=0.0), 0.0)) * (1.0 + 1e-9)
+        return cauchy_radius(quasi_polynomial_from_dde(dde))
     import scipy.linalg  # only for systems of delayed rank > 1: keeps `roots` free of scipy
 
     Ab, T = scipy.linalg.matrix_balance(dde.A + dde.B, permute=False)

@@ -62,6 +62,7 @@ from .quasipoly import QuasiPolynomial
 from .reduced_collocation import reduced_collocation_matrix
 from .root_scale import (
     MAX_NODES,
+    cauchy_radius,
     dde_from_quasi_polynomial,
     effective_delays,
     initial_nodes,
@@ -517,21 +518,6 @@ def _shifted(qp: QuasiPolynomial, c: float, tau: float) -> QuasiPolynomial:
     return QuasiPolynomial(_taylor_shift(qp.p, c), q)
 
 
-def _rhp_bound(qp: QuasiPolynomial) -> float:
-    """Radius beyond which ``|Q(s)| < |P(s)|``: the bound of :func:`rhp_radius`, from ``qp``.
-
-    The positive root of ``|p_n| r^n - sum_{k<n} (|p_k| + |q_k|) r^k`` (Cauchy).
-    """
-    p = np.abs(qp.p)
-    q = np.zeros_like(p)
-    q[: len(qp.q)] = np.abs(qp.q)
-    c = -(p + q)
-    c[-1] = p[-1]
-    roots = np.roots(c[::-1])
-    real = roots[np.abs(roots.imag) <= 1e-9 * np.maximum(np.abs(roots), 1.0)].real
-    return float(max(real.max(initial=0.0), 0.0)) * (1.0 + 1e-9)
-
-
 def newton_continued_roots(
     dde: LinearDDE, tau: float, previous, count: int, *, qp: QuasiPolynomial | None = None
 ) -> CharacteristicRoots | None:
@@ -627,7 +613,7 @@ def rhp_winding_count(qp: QuasiPolynomial, tau: float) -> int | None:
     if np.any(np.abs(p_roots.real) <= 1e-9 * scale):
         return None  # a pole of H on the axis
     z_p = int(np.count_nonzero(p_roots.real > 0))
-    w_max = max(_rhp_bound(qp), scale) * (1.0 + 1e-6) + 1.0
+    w_max = max(cauchy_radius(qp), scale) * (1.0 + 1e-6) + 1.0
     # exp(-i w tau) turns by 0.1 rad per sample; P's roots are resolved by the refinement
     n = int(min(2e5, math.ceil(w_max * tau / 0.1) + 400))
     w = np.linspace(0.0, w_max, n)
