@@ -29,10 +29,10 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..model.control_laws import ControlLaw, closed_loop
 from ..model.outputs import OUTPUT_NAMES, OUTPUT_UNITS, STATE_NAMES
 from ..model.quarter_car import QuarterCar, quarter_car_dde
 from ..model.roads import Road
@@ -45,6 +45,9 @@ from .integrate import (
     prepare_grid,
 )
 from .system import uniform_samples
+
+if TYPE_CHECKING:
+    from ..model.control_laws import ControlLaw
 
 __all__ = [
     "SimulationResult",
@@ -330,7 +333,15 @@ def simulate(
     """
     tau, duration = _validate(tau, duration, dt)
     cache = {} if cache is None else cache
-    dde, force_law = closed_loop(car, law, cache=cache)
+    if law is None:  # the car's own c_r: closed_loop's law-free case, without its 8 ms import
+        key = ("linear part", car)
+        if key not in cache:
+            cache[key] = quarter_car_dde(car)
+        dde, force_law = cache[key], None
+    else:
+        from ..model.control_laws import closed_loop
+
+        dde, force_law = closed_loop(car, law, cache=cache)
     if dt is None:
         step_key = ("step", car, None if law is None else law.stiffest(), tau)
         if step_key not in cache:
