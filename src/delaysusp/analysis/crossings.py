@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from fractions import Fraction
 
 __all__ = ["Crossing", "StabilitySwitch", "TWO_PI", "switch_delay"]
 
@@ -35,6 +34,8 @@ def _delays_up_to(theta: float, omega: float, tau: float) -> int:
     x = (tau * omega - theta) / TWO_PI
     if not (math.isfinite(x) and x < 2.0**52):
         # so many periods that no float delay is listed here: exact rationals, no rounding
+        from fractions import Fraction  # 4 ms of imports (decimal), only for this case
+
         exact = (Fraction(tau) * Fraction(omega) - Fraction(theta)) / Fraction(TWO_PI)
         return math.floor(exact) + 1
     k = max(int(math.floor(x)), 0)
