@@ -243,3 +243,39 @@ def test_roots_without_config_does_not_parse_toml():
         [sys.executable, "-c", probe], capture_output=True, text=True, env=env, check=True
     )
     assert out.stdout.strip().splitlines()[-1] == "False"
+
+
+def test_plain_simulate_imports_no_damper_model_nor_control_law():
+    """The damper models and control laws (their dataclasses: ~20 ms) load only when used."""
+    argv = ["simulate", "--tau", "0.02", "--cr", "1300", "--duration", "1", "--json"]
+    names = ("delaysusp.model.dampers", "delaysusp.model.control_laws", "fractions")
+    probe = (
+        "import contextlib, io, json, sys\n"
+        "from delaysusp.cli import main\n"
+        f"with contextlib.redirect_stdout(io.StringIO()):\n    main({argv!r})\n"
+        f"print(json.dumps([m for m in {names!r} if m in sys.modules]))\n"
+    )
+    env = {**os.environ, "PYTHONPATH": str(SRC)}
+    out = subprocess.run(
+        [sys.executable, "-c", probe], capture_output=True, text=True, env=env, check=True
+    )
+    assert json.loads(out.stdout.strip().splitlines()[-1]) == []
+
+
+def test_damper_options_read_the_registry_when_shown_or_used(capsys):
+    """``--help`` lists every model and its parameters; a bad model is named with the allowed ones."""
+    from delaysusp.cli import main
+    from delaysusp.model.dampers import DAMPER_MODELS
+
+    with pytest.raises(SystemExit) as exc:  # argparse's --help exits 0 itself
+        main(["simulate", "--help"])
+    assert exc.value.code == 0
+    text = " ".join(capsys.readouterr().out.split())
+    assert "{" + ",".join(DAMPER_MODELS) + "}" in text
+    for name, cls in DAMPER_MODELS.items():
+        for param in cls.parameter_names():
+            if param != "adjustable_damping":
+                assert param in text, (name, param)
+    assert main(["simulate", "--damper-model", "nope"]) == 2
+    err = capsys.readouterr().err
+    assert "'nope'" in err and all(repr(name) in err for name in DAMPER_MODELS)

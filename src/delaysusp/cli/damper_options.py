@@ -10,10 +10,13 @@ from __future__ import annotations
 
 import argparse
 import math
+from typing import TYPE_CHECKING
 
-from ..model.dampers import DAMPER_MODELS, Damper, make_damper
-from ..model.quarter_car import QuarterCar
 from .common import CliError
+
+if TYPE_CHECKING:
+    from ..model.dampers import Damper
+    from ..model.quarter_car import QuarterCar
 
 __all__ = [
     "add_damper_options",
@@ -51,12 +54,60 @@ def _force_limit(text: str) -> float:
     return value
 
 
+def _models() -> dict:
+    """The registry of damper models (imported when a damper option is used or shown)."""
+    from ..model.dampers import DAMPER_MODELS
+
+    return DAMPER_MODELS
+
+
+class _ModelNames:
+    """``--damper-model``'s choices, read from the registry only when argparse looks.
+
+    The models' dataclasses cost a plain ``simulate`` 11 ms of imports; argparse
+    checks a given value with ``in`` and lists the names by iterating.
+    """
+
+    def __contains__(self, name: object) -> bool:
+        return name in _models()
+
+    def __iter__(self):
+        return iter(_models())
+
+
+class _ParamAction(argparse.Action):
+    """``--damper-param`` (append): its help lists each model's parameters, built when shown."""
+
+    def __init__(self, option_strings, dest, **kwargs):
+        kwargs.setdefault("default", [])
+        super().__init__(option_strings, dest, **kwargs)
+
+    @property  # type: ignore[override]
+    def help(self) -> str:
+        return "a parameter of the damper model in SI units (repeatable); names per model: " + (
+            "; ".join(
+                f"{name}: {', '.join(p for p in cls.parameter_names() if p != 'adjustable_damping')}"
+                for name, cls in _models().items()
+                if len(cls.parameter_names()) > 1 or name != "linear"
+            )
+        )
+
+    @help.setter
+    def help(self, value) -> None:  # argparse assigns it; the text above is what shows
+        pass
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        items = list(getattr(namespace, self.dest, None) or [])
+        items.append(values)
+        setattr(namespace, self.dest, items)
+
+
 def add_damper_options(parser: argparse.ArgumentParser) -> None:
     """Add the damper-model group to ``parser``."""
     g = parser.add_argument_group("damper model (delaysusp.model.dampers)")
     g.add_argument(
         "--damper-model",
-        choices=tuple(DAMPER_MODELS),
+        choices=_ModelNames(),
         default="linear",
         help="force model of the delayed adjustable damper (default: %(default)s, the paper's "
         "c_r v(t - tau)); saturated needs --force-limit",
@@ -78,15 +129,8 @@ def add_damper_options(parser: argparse.ArgumentParser) -> None:
     g.add_argument(
         "--damper-param",
         type=_param,
-        action="append",
-        default=[],
+        action=_ParamAction,
         metavar="NAME=VALUE",
-        help="a parameter of the damper model in SI units (repeatable); names per model: "
-        + "; ".join(
-            f"{name}: {', '.join(p for p in cls.parameter_names() if p != 'adjustable_damping')}"
-            for name, cls in DAMPER_MODELS.items()
-            if len(cls.parameter_names()) > 1 or name != "linear"
-        ),
     )
 
 
@@ -139,6 +183,8 @@ def damper_from_args(args: argparse.Namespace, car: QuarterCar) -> Damper:
         raise CliError(
             "set the adjustable damping with --cr, not --damper-param adjustable_damping"
         )
+    from ..model.dampers import make_damper
+
     try:
         return make_damper(model, car, **params)
     except ValueError as exc:
