@@ -35,6 +35,7 @@ def empty_caches(tmp_path, monkeypatch):
     monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path / "numba"))
     monkeypatch.setenv("DELAYSUSP_BACKGROUND_COMPILE", "1")
     monkeypatch.setattr(_background, "_started", set())
+    monkeypatch.setattr(_background, "_children", {})
     monkeypatch.setattr(integrate, "_python_spent", [0.0])
     return tmp_path
 
@@ -106,3 +107,18 @@ def test_block_path_work_starts_no_compile_below_the_compile_budget(empty_caches
     N = int(2.5 * integrate.COMPILE_BUDGET / per_step)
     assert integrate._choose_path(N, op, [0.01], True) == "blocks"  # never a foreground compile
     assert _background.job_path(op).exists() or _codegen.is_cached(op)
+
+
+def test_without_a_compile_under_way_many_cold_runs_compile_in_the_foreground(
+    empty_caches, monkeypatch
+):
+    """Switched off (or failed): past the compile budget of uncompiled work, compile here,
+    as before the background compile existed; with a child compiling, stay uncompiled."""
+    op = _tiny_op()
+    nnz = sum(int(np.count_nonzero(M)) for M in (op.state, op.output, op.law_rows))
+    N = int(0.5 * integrate.PYTHON_BUDGET / (COST_PER_TERM * nnz))
+    monkeypatch.setattr(integrate, "_python_spent", [2 * integrate.COMPILE_BUDGET])
+    monkeypatch.setenv("DELAYSUSP_BACKGROUND_COMPILE", "0")
+    assert integrate._choose_path(N, op, [0.01]) == "compiled"
+    monkeypatch.setattr(_background, "compiling", lambda op: True)
+    assert integrate._choose_path(N, op, [0.01]) == "python"

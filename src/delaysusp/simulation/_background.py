@@ -27,10 +27,12 @@ import numpy as np
 from . import _codegen
 from ._operator import Operator
 
-__all__ = ["compile_in_background", "job_path", "main"]
+__all__ = ["compile_in_background", "compiling", "job_path", "main"]
 
 #: Patterns this process has started a compile for (keys of :func:`job_path`).
 _started: set[str] = set()
+#: The compiling children this process started, by job name.
+_children: dict[str, subprocess.Popen] = {}
 
 
 def job_path(op: Operator) -> Path:
@@ -60,7 +62,7 @@ def compile_in_background(op: Operator, taus) -> bool:
     try:
         job.parent.mkdir(parents=True, exist_ok=True)
         atomic_write_bytes(job, pickle.dumps((op, np.asarray(taus, dtype=float))))
-        subprocess.Popen(
+        _children[job.name] = subprocess.Popen(
             [sys.executable, "-m", "delaysusp.simulation._background", str(job)],
             stdin=subprocess.DEVNULL,
             stdout=subprocess.DEVNULL,
@@ -71,6 +73,12 @@ def compile_in_background(op: Operator, taus) -> bool:
     except OSError:  # no writable cache folder or no process: the runs stay uncompiled
         return False
     return True
+
+
+def compiling(op: Operator) -> bool:
+    """Whether a child this process started is still compiling ``op``'s pattern."""
+    child = _children.get(job_path(op).name)
+    return child is not None and child.poll() is None
 
 
 def main(argv: list[str]) -> int:

@@ -271,10 +271,11 @@ def _choose_path(N: int, op: _operator.Operator, taus=(), blocks: bool = False) 
     during the 7 s of a cold ``reproduce`` cost it 2.3 s) starts the compile in a
     background process
     (:mod:`delaysusp.simulation._background`) and the runs stay uncompiled until
-    it is cached. Only a run without the block path that alone would cost
-    ``"python"`` more than :data:`COMPILE_BUDGET` (what compiling costs)
-    compiles in the foreground. No run waits for a compile that an uncompiled
-    path would beat.
+    it is cached. Runs without the block path compile in the foreground when
+    one alone, or all so far with no background compile under way (switched
+    off, or it failed), would cost ``"python"`` more than :data:`COMPILE_BUDGET`
+    (what compiling costs). No run waits for a compile that an uncompiled path
+    would beat.
     """
     from . import _codegen
 
@@ -290,17 +291,20 @@ def _choose_path(N: int, op: _operator.Operator, taus=(), blocks: bool = False) 
 
         nnz = sum(int(np.count_nonzero(M)) for M in (op.state, op.output, op.law_rows))
         cost, method = N * nnz * COST_PER_TERM, "python"
+    total = _python_spent[0] + cost
     if cached:
-        if _python_spent[0] + cost > PYTHON_BUDGET:
+        if total > PYTHON_BUDGET:
             return "compiled"
     elif not blocks and cost > COMPILE_BUDGET:
         return "compiled"
-    elif _python_spent[0] + cost > (COMPILE_BUDGET if blocks else PYTHON_BUDGET):
+    elif total > (COMPILE_BUDGET if blocks else PYTHON_BUDGET):
         # the block path is within ~10x of the kernel: a compile (15-100 s of a core,
         # competing with the runs) pays only after seconds of such work
-        from ._background import compile_in_background
+        from ._background import compile_in_background, compiling
 
         compile_in_background(op, taus)
+        if not blocks and total > COMPILE_BUDGET and not compiling(op):
+            return "compiled"  # no compile under way (switched off, or it failed): here
     _python_spent[0] += cost
     return method
 
