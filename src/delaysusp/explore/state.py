@@ -11,7 +11,7 @@
 * the time response over the road (:func:`~delaysusp.simulation.simulate.simulate`,
   :func:`~delaysusp.simulation.system.simulate_system`) and its ISO 2631-1 comfort;
 * the exact frequency response (:func:`~delaysusp.analysis.response.frequency_response`);
-* the stability chart over two chosen parameters (:mod:`.chart`: its axes, grid
+* the stability chart over two chosen parameters (:mod:`delaysusp.explore.chart`: its axes, grid
   and the cache that keeps it while only the parameters on its axes change);
 * the case as a ``--config`` TOML file (:mod:`delaysusp.cli.config`).
 

@@ -117,6 +117,10 @@ class HelperProcess(Executor):
             fut.set_exception(HelperDied("the helper process ended before it answered"))
 
     def submit(self, fn, /, *args, **kwargs) -> Future:
+        """Send ``fn(*args, **kwargs)`` to the helper; its result or error comes back in the future.
+
+        A helper that has ended gives a future holding :class:`HelperDied`.
+        """
         fut: Future = Future()
         with self._lock:
             if self._closed:

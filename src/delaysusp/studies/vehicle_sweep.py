@@ -20,7 +20,6 @@ from ..model.roads import Road
 from .vehicle_control import VehiclePlant, ride_index_columns, ride_index_units, ride_indices
 
 __all__ = [
-    "VehicleCase",
     "evaluate_vehicle_case",
     "apply_vehicle_axis",
     "law_with",
@@ -30,7 +29,8 @@ __all__ = [
     "check_ride_sizes",
 ]
 
-#: One grid point of a vehicle: the plant, its law (one, one per damper, or None), its delays [s].
+# One grid point of a vehicle: the plant, its law (one, one per damper, or None), its delays [s]
+# (a type alias, not in __all__: autodoc cannot render a generic alias' signature).
 VehicleCase = tuple[VehiclePlant, "ControlLaw | dict | None", dict]
 
 
