@@ -59,10 +59,10 @@ from .collocation import (
     newton_refine,
 )
 from .quasipoly import QuasiPolynomial
+from .quasipoly_roots import _newton_quasi_polynomial, _shifted, rhp_winding_count
 from .reduced_collocation import reduced_collocation_matrix
 from .root_scale import (
     MAX_NODES,
-    cauchy_radius,
     dde_from_quasi_polynomial,
     effective_delays,
     initial_nodes,
@@ -420,6 +420,17 @@ def _polished(
     )
 
 
+def _continuation_start(dde: LinearDDE, tau, previous, count: int):
+    """``(tau_arg, tau_eff, start)`` of a continuation from ``previous``, or ``None``: one
+    positive delay and at least ``count`` finite starts."""
+    tau_arg, tau_eff = effective_delays(dde, float(tau))
+    if not dde.is_single_delay or tau_eff == 0.0:
+        return None
+    start = np.asarray(previous, dtype=complex)
+    start = start[np.isfinite(start)]
+    return None if start.size < count else (tau_arg, tau_eff, start)
+
+
 def continued_roots(
     dde: LinearDDE, tau: float, previous, count: int, *, min_nodes: int = 0
 ) -> CharacteristicRoots | None:
@@ -439,13 +450,10 @@ def continued_roots(
     discretise with at least this many nodes (a root locus passes the size that
     resolved the previous delay). One delay, ``tau > 0``, the quarter car's case.
     """
-    tau_arg, tau_eff = effective_delays(dde, float(tau))
-    if not dde.is_single_delay or tau_eff == 0.0:
+    begun = _continuation_start(dde, tau, previous, count)
+    if begun is None:
         return None
-    start = np.asarray(previous, dtype=complex)
-    start = start[np.isfinite(start)]
-    if start.size < count:
-        return None
+    tau_arg, tau_eff, start = begun
     used = max(initial_nodes(root_scale(dde, tau_eff, None), tau_eff), min(min_nodes, MAX_NODES))
     ev = _eigvals(dde, tau_arg, used)
     wanted = _select(ev, count, None)
@@ -459,63 +467,6 @@ def continued_roots(
     if not (_matched(wanted, tracked, scale) and _matched(tracked, _upper(ev), scale)):
         return None
     return _polished(dde, wanted, tau_arg, float(tau), count, None, used, True, [], None)
-
-
-def _newton_quasi_polynomial(
-    qp: QuasiPolynomial, s0: np.ndarray, tau: float, maxiter: int = 30
-) -> tuple[np.ndarray, np.ndarray]:
-    """Newton's method on ``D(s) = P(s) + Q(s) exp(-s tau)`` (eq. 15) from each start.
-
-    ``D`` equals ``det M(s)`` for a delayed matrix of rank one
-    (:func:`~delaysusp.analysis.quasipoly.quasi_polynomial_from_dde`), so the roots
-    are those of :func:`~delaysusp.analysis.collocation.newton_refine`, for a few
-    polynomial evaluations a step instead of a batch of linear solves. Same stop:
-    the last step below ``8 eps max(|s|, 1)``.
-    """
-    from numpy.polynomial import polynomial as npoly
-
-    def horner(c, x):  # c ascending, as QuasiPolynomial holds them
-        y = np.full_like(x, c[-1]) if len(c) else np.zeros_like(x)
-        for a in c[-2::-1]:
-            y = y * x + a
-        return y
-
-    p, q = qp.p, qp.q
-    dp, dq = npoly.polyder(p), npoly.polyder(q) if len(q) > 1 else np.zeros(0)
-    s = np.array(s0, dtype=complex)
-    real = s.imag == 0.0
-    done = np.zeros(s.shape, dtype=bool)
-    for _ in range(maxiter):
-        if done.all():
-            break
-        z = np.exp(-s * tau)
-        qs = horner(q, s)
-        d = horner(p, s) + qs * z
-        dd = horner(dp, s) + (horner(dq, s) - tau * qs) * z
-        with np.errstate(divide="ignore", invalid="ignore"):
-            step = np.where(done, 0.0, d / dd)
-        step = np.where(np.isfinite(step), step, 0.0)
-        step = np.where(real, step.real, step)
-        s = s - step
-        done |= np.abs(step) <= 8 * np.finfo(float).eps * np.maximum(np.abs(s), 1.0)
-    return s, done
-
-
-def _taylor_shift(c: np.ndarray, a: float) -> np.ndarray:
-    """Ascending coefficients of ``s -> c(s + a)`` (repeated synthetic division, Horner)."""
-    out = np.array(c, dtype=float)
-    n = out.size
-    for k in range(n - 1):
-        for j in range(n - 2, k - 1, -1):
-            out[j] += a * out[j + 1]
-    return out
-
-
-def _shifted(qp: QuasiPolynomial, c: float, tau: float) -> QuasiPolynomial:
-    """``D(s + c) = P(s + c) + Q(s + c) exp(-c tau) exp(-s tau)``: its zeros right of the
-    imaginary axis are those of ``D`` right of ``Re s = c``."""
-    q = _taylor_shift(qp.q, c) * math.exp(-c * tau) if len(qp.q) else qp.q
-    return QuasiPolynomial(_taylor_shift(qp.p, c), q)
 
 
 def newton_continued_roots(
@@ -536,13 +487,10 @@ def newton_continued_roots(
     the nearest other start (a branch jump) or the count disagrees. ``nodes`` of
     the result is 0: no discretization was used.
     """
-    tau_arg, tau_eff = effective_delays(dde, float(tau))
-    if not dde.is_single_delay or tau_eff == 0.0:
+    begun = _continuation_start(dde, tau, previous, count)
+    if begun is None:
         return None
-    start = np.asarray(previous, dtype=complex)
-    start = start[np.isfinite(start)]
-    if start.size < count:
-        return None
+    tau_arg, tau_eff, start = begun
     if qp is not None:
         tracked, ok = _newton_quasi_polynomial(qp, start, tau_eff)
     else:
@@ -576,84 +524,6 @@ def _distinct(s: np.ndarray) -> np.ndarray:
         if not any(abs(v - s[j]) <= 1e-9 * (abs(v) + 1.0) for j in keep):
             keep.append(i)
     return np.array(keep, dtype=int)
-
-
-#: Largest distance of a winding number from an integer that is still read as that integer.
-_WINDING_TOL = 0.05
-#: Largest phase step [rad] of ``H(i w)`` between two samples of the winding count.
-_PHASE_STEP = 0.3
-
-
-def rhp_winding_count(qp: QuasiPolynomial, tau: float) -> int | None:
-    """Roots of ``D(s) = P(s) + Q(s) exp(-s tau)`` with ``Re s > 0`` by the argument principle.
-
-    ``H(s) = D(s) / P(s) = 1 + Q(s) exp(-s tau) / P(s)`` has the zeros of ``D``
-    and the zeros of ``P`` as poles in the right half plane, so
-    ``Z_D = Z_P - (1/pi) Delta arg H(i w), w: 0 -> inf`` (the contour down the
-    imaginary axis and round the right half plane; ``H(-i w)`` is the conjugate of
-    ``H(i w)`` and ``H -> 1`` on the large semicircle: Henrici, *Applied and
-    Computational Complex Analysis* I, section 4.10). Beyond the radius
-    ``R`` of :func:`rhp_radius`, ``|Q(s)| < |P(s)|`` (its Cauchy-type bound), so
-    ``|H - 1| < 1`` there and the phase left from ``R`` to infinity is the
-    principal value of ``arg H(i R)``: only ``[0, R]`` is sampled, at most
-    :data:`_PHASE_STEP` rad of phase apart (refined where needed). Nothing of the
-    collocation is used: an independent count.
-
-    Returns
-    -------
-    int or None
-        The count; ``None`` where it cannot be stood behind: a root of ``D`` or ``P``
-        on (or within round-off of) the imaginary axis, a phase not resolved, or a
-        winding number not within :data:`_WINDING_TOL` of an integer.
-    """
-    if not qp.is_retarded or tau <= 0.0:
-        return None
-    p_roots = np.roots(qp.p[::-1]) if qp.degree else np.zeros(0)
-    scale = max(float(np.max(np.abs(p_roots), initial=0.0)), 1.0)
-    if np.any(np.abs(p_roots.real) <= 1e-9 * scale):
-        return None  # a pole of H on the axis
-    z_p = int(np.count_nonzero(p_roots.real > 0))
-    w_max = max(cauchy_radius(qp), scale) * (1.0 + 1e-6) + 1.0
-    # exp(-i w tau) turns by 0.1 rad per sample; P's roots are resolved by the refinement
-    n = int(min(2e5, math.ceil(w_max * tau / 0.1) + 400))
-    w = np.linspace(0.0, w_max, n)
-
-    def h_of(w):
-        s = 1j * w
-        return 1.0 + qp.Q(s) * np.exp(-s * tau) / qp.P(s)
-
-    with np.errstate(divide="ignore", invalid="ignore"):  # a zero of D or P: refused below
-        return _winding(h_of, w, z_p)
-
-
-def _winding(h_of, w: np.ndarray, z_p: int) -> int | None:
-    """The count of :func:`rhp_winding_count` from ``H`` sampled on ``w`` (refined)."""
-    h = h_of(w)
-    if not np.all(np.isfinite(h)):
-        return None
-    for _ in range(30):
-        step = np.angle(h[1:] / h[:-1])
-        bad = np.abs(step) > _PHASE_STEP
-        if not np.any(bad):
-            break
-        if w.size > 2e6:
-            return None
-        mid = 0.5 * (w[:-1][bad] + w[1:][bad])
-        w = np.concatenate([w, mid])
-        order = np.argsort(w, kind="stable")
-        w, h = w[order], np.concatenate([h, h_of(mid)])[order]
-        if not np.all(np.isfinite(h)):
-            return None
-    else:
-        return None
-    if np.min(np.abs(h)) <= 1e-9 * np.max(np.abs(h)):
-        return None  # a root of D on the axis: no winding number
-    delta = float(np.sum(step))  # the change of arg H from 0 to i R
-    delta -= float(np.angle(h[-1]))  # |H - 1| < 1 beyond R: arg H -> 0 without another turn
-    count = z_p - delta / math.pi
-    if abs(count - round(count)) > _WINDING_TOL:
-        return None
-    return int(round(count))
 
 
 def _verified_unstable_count(dde: LinearDDE, tau, max_nodes: int) -> int | None:
